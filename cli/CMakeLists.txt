@@ -1,0 +1,11 @@
+# The granflow command: one file per subcommand.
+add_executable(granflow
+  main.cpp
+  dem_command.cpp
+  demo_command.cpp
+  fit_command.cpp
+  plot_command.cpp
+  predict_command.cpp
+  validate_command.cpp)
+target_link_libraries(granflow PRIVATE granflow_dem granflow_fitting granflow_continuum granflow_io CLI11::CLI11)
+target_compile_definitions(granflow PRIVATE GRANFLOW_SOURCE_DATA="${CMAKE_SOURCE_DIR}/data")

@@ -1,0 +1,39 @@
+#pragma once
+// The profiles file: coarse-grained DEM cross-section profiles (DESIGN.md "Profiles HDF5").
+//   /scene        attributes: every scene value, and the TOML text
+//   /grid/y, /grid/z            bin centres
+//   /mean/<field>, /std/<field> [ny][nz], mean and standard deviation over the sets
+//   /fine/y, /fine/number_density   fine bins in y, [n_fine][nz]
+//   /measurement  attributes: steady-state time, q6 cut-off, sets, ... (numbers and strings)
+//   /provenance   version, command line, wall time, threads, particle_steps_per_second
+#include <map>
+#include <string>
+
+#include "granflow/io/hdf5_file.hpp"
+#include "granflow/io/provenance.hpp"
+#include "granflow/io/scene.hpp"
+
+namespace granflow::io {
+
+constexpr int kProfilesFormatVersion = 1;
+
+struct Profiles {
+  Scene scene;
+  Eigen::VectorXd y, z;
+  std::map<std::string, SectionMap> mean, std;
+  Eigen::VectorXd fine_y;
+  SectionMap fine_number_density;
+  std::map<std::string, double> measurement;
+  std::map<std::string, std::string> measurement_notes;
+  Provenance provenance;
+
+  std::size_t ny() const { return static_cast<std::size_t>(y.size()); }
+  std::size_t nz() const { return static_cast<std::size_t>(z.size()); }
+  // The mean of a field; throws naming the file and the field if it is absent.
+  const SectionMap& field(const std::string& name) const;
+};
+
+void write_profiles(const std::string& path, const Profiles& profiles);  // atomic
+Profiles read_profiles(const std::string& path);
+
+}  // namespace granflow::io

@@ -1,0 +1,87 @@
+#pragma once
+// A scene: the channel, its particles, the DEM run, the measurements and the continuum solve.
+// Read from TOML (DESIGN.md "Interfaces"); every key has a default from the reference paper's
+// base case, every value a physical range. Units: d = 1, m(d = 1) = 1, g = 1.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace granflow::io {
+
+struct ChannelSpec {
+  double length = 20.0;           // Lx, periodic
+  double width = 10.0;            // Lz, sidewalls at z = ±Lz/2
+  double inclination_deg = 28.0;  // β
+  double wall_friction = 0.1;     // μpw
+  double base_thickness = 1.2;    // thickness of the bumpy-base slice
+};
+
+struct ParticleSpec {
+  std::int64_t count = 9000;
+  double diameter = 1.0;
+  double polydispersity = 0.05;   // diameters uniform in d(1 ± polydispersity)
+  double friction = 0.5;          // μp
+  double restitution = 0.88;      // e; γn follows from e, kn and each pair's effective mass
+  double kn = 2e5;
+  double kt_over_kn = 2.0 / 7.0;
+  double gamma_t_over_gamma_n = 0.5;  // Silbert et al. 2001 use γt = γn/2; 0 is also in use
+};
+
+struct RunSpec {
+  double dt = 1e-4;
+  double settle_time = 500.0;      // time after tilting before steady state is tested
+  std::int64_t sets = 4;           // independent averaging windows (paper: 4)
+  double set_time = 1000.0;        // length of each window (paper: 1000)
+  std::int64_t seed = 1;
+  double sample_interval = 0.5;    // time between measurement samples inside the windows
+  double max_steady_wait = 2000.0; // give up waiting for a steady state after this long
+};
+
+struct MeasureSpec {
+  double bin_dy = 1.0;
+  double bin_dz = 1.0;
+  double fine_dy = 0.05;                 // number-density bins
+  std::vector<std::string> fields;       // empty = every field of the profile format
+  double q6_cutoff = 0.0;                // in-layer neighbour distance; 0 = first minimum of g(r)
+  double q6_layer_height = 0.1;          // in-layer neighbours have |Δy| below this
+  std::string shear_rate_scheme = "central";  // "central" or "forward" (the paper's)
+};
+
+struct ContinuumSpec {
+  std::int64_t ny = 64;
+  std::int64_t nz = 32;
+  std::string method = "auto";           // "auto", "kinsol" or "cvode"
+  double tolerance = 1e-6;
+  std::optional<double> height;          // fixes H; otherwise H follows from the particle count
+  std::string wall_condition = "coulomb";  // "coulomb", "no_slip" or "frictionless"
+  double stretching = 0.0;               // grid stretching towards base and walls, in [0, 1)
+};
+
+struct Scene {
+  ChannelSpec channel;
+  ParticleSpec particles;
+  RunSpec run;
+  MeasureSpec measure;
+  ContinuumSpec continuum;
+  std::string source;  // the file name (or "<string>") the scene came from, for messages
+  std::string toml;    // the TOML text it was read from ("" for a default scene)
+};
+
+// Parse and validate; throws granflow::Error with one line naming the key, value and range.
+Scene read_scene_file(const std::string& path);
+Scene parse_scene(const std::string& toml_text, const std::string& source = "<string>");
+
+// Every scene value as (dotted key, value), in file order; used for HDF5 attributes.
+using SceneValue = std::variant<double, std::int64_t, std::string, std::vector<std::string>>;
+std::vector<std::pair<std::string, SceneValue>> scene_values(const Scene& scene);
+
+// A TOML document that parses back to the same scene.
+std::string scene_to_toml(const Scene& scene);
+
+// Derived quantities shared by all modules.
+constexpr double kParticleDensity = 6.0 / 3.14159265358979323846;  // ρp: m = 1 for d = 1
+double inclination_rad(const ChannelSpec& channel);
+
+}  // namespace granflow::io

@@ -1,0 +1,73 @@
+#include "granflow/io/profiles_file.hpp"
+
+#include "granflow/io/atomic_file.hpp"
+#include "granflow/io/error.hpp"
+#include "granflow/io/standard_groups.hpp"
+
+namespace granflow::io {
+namespace {
+
+void check_shape(const std::string& where, const SectionMap& map, std::size_t rows, std::size_t cols) {
+  if (static_cast<std::size_t>(map.rows()) != rows || static_cast<std::size_t>(map.cols()) != cols) {
+    throw Error(where + " has shape [" + std::to_string(map.rows()) + "][" + std::to_string(map.cols()) +
+                "], expected [" + std::to_string(rows) + "][" + std::to_string(cols) + "]");
+  }
+}
+
+}  // namespace
+
+const SectionMap& Profiles::field(const std::string& name) const {
+  auto it = mean.find(name);
+  if (it == mean.end()) throw Error(scene.source + ": profiles have no field '" + name + "'");
+  return it->second;
+}
+
+void write_profiles(const std::string& path, const Profiles& p) {
+  for (const auto& [name, map] : p.mean) {
+    check_shape(path + ": /mean/" + name, map, p.ny(), p.nz());
+    if (!p.std.count(name)) throw Error(path + ": /mean/" + name + " has no /std/" + name);
+    check_shape(path + ": /std/" + name, p.std.at(name), p.ny(), p.nz());
+  }
+  if (p.fine_number_density.size() != 0)
+    check_shape(path + ": /fine/number_density", p.fine_number_density, p.fine_y.size(), p.nz());
+  write_atomically(path, [&](const std::string& temporary) {
+    Hdf5Writer out(temporary, "profiles", kProfilesFormatVersion);
+    write_scene_group(out, p.scene);
+    out.write("/grid/y", p.y);
+    out.write("/grid/z", p.z);
+    for (const auto& [name, map] : p.mean) out.write("/mean/" + name, map);
+    for (const auto& [name, map] : p.std) out.write("/std/" + name, map);
+    out.write("/fine/y", p.fine_y);
+    out.write("/fine/number_density", p.fine_number_density);
+    out.attribute("/measurement", "ny", static_cast<std::int64_t>(p.ny()));
+    for (const auto& [name, value] : p.measurement) out.attribute("/measurement", name, value);
+    for (const auto& [name, value] : p.measurement_notes) out.attribute("/measurement", name, value);
+    write_provenance_group(out, p.provenance);
+    out.close();
+  });
+}
+
+Profiles read_profiles(const std::string& path) {
+  Hdf5Reader in(path, "profiles", kProfilesFormatVersion);
+  Profiles p;
+  p.scene = read_scene_group(in);
+  p.y = in.read_vector("/grid/y");
+  p.z = in.read_vector("/grid/z");
+  for (const std::string& name : in.members("/mean")) {
+    p.mean[name] = in.read_map("/mean/" + name);
+    check_shape(path + ": /mean/" + name, p.mean[name], p.ny(), p.nz());
+    p.std[name] = in.read_map("/std/" + name);
+    check_shape(path + ": /std/" + name, p.std[name], p.ny(), p.nz());
+  }
+  p.fine_y = in.read_vector("/fine/y");
+  p.fine_number_density = in.read_map("/fine/number_density");
+  for (const std::string& name : in.attribute_names("/measurement")) {
+    if (name == "ny") continue;
+    if (in.is_string_attribute("/measurement", name)) p.measurement_notes[name] = in.read_string("/measurement", name);
+    else p.measurement[name] = in.read_number("/measurement", name);
+  }
+  p.provenance = read_provenance_group(in);
+  return p;
+}
+
+}  // namespace granflow::io

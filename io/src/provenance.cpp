@@ -1,0 +1,24 @@
+#include "granflow/io/provenance.hpp"
+
+#include <ctime>
+
+namespace granflow::io {
+
+std::string granflow_version() { return GRANFLOW_VERSION_STRING; }
+
+Provenance make_provenance(int argc, const char* const* argv) {
+  Provenance p;
+  p.version = granflow_version();
+  for (int i = 0; i < argc; ++i) {
+    std::string arg = argv[i];
+    bool quote = arg.empty() || arg.find_first_of(" \t\"'$") != std::string::npos;
+    p.command_line += (i ? " " : "") + (quote ? "'" + arg + "'" : arg);
+  }
+  std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  p.created = stamp;
+  return p;
+}
+
+}  // namespace granflow::io

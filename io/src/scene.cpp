@@ -1,0 +1,318 @@
+// Scene files: one list of keys (for_each_key) drives parsing, validation, HDF5 attributes and
+// TOML output, so a key added once is read, checked and recorded everywhere.
+#include "granflow/io/scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "granflow/io/error.hpp"
+#include "granflow/io/profile_fields.hpp"
+
+namespace granflow::io {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// An interval of allowed values, open or closed at each end.
+struct Range {
+  double lo, hi;
+  bool lo_open, hi_open;
+  bool contains(double v) const {
+    if (std::isnan(v)) return false;
+    bool above = lo_open ? v > lo : v >= lo;
+    bool below = hi_open ? v < hi : v <= hi;
+    return above && below;
+  }
+  std::string text() const {
+    auto num = [](double v) {
+      if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
+      std::ostringstream s;
+      s << v;
+      return s.str();
+    };
+    return std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+  }
+};
+constexpr Range kPositive{0.0, kInf, true, true};
+constexpr Range kNonNegative{0.0, kInf, false, true};
+constexpr Range kUnit{0.0, 1.0, false, true};  // [0, 1)
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  std::string t = s.str();
+  if (t.find_first_of(".eEn") == std::string::npos) t += ".0";  // keep it a TOML float
+  return t;
+}
+
+// Calls the visitor once per key with the table, the key, a reference to the value and its
+// allowed values. The order is the file order of scene_to_toml.
+template <class Visitor>
+void for_each_key(Scene& s, Visitor&& v) {
+  auto& c = s.channel;
+  v.number("channel", "length", c.length, kPositive);
+  v.number("channel", "width", c.width, kPositive);
+  v.number("channel", "inclination_deg", c.inclination_deg, Range{0.0, 90.0, false, true});
+  v.number("channel", "wall_friction", c.wall_friction, kNonNegative);
+  v.number("channel", "base_thickness", c.base_thickness, kPositive);
+  auto& p = s.particles;
+  v.integer("particles", "count", p.count, Range{1.0, 1e8, false, false});
+  v.number("particles", "diameter", p.diameter, kPositive);
+  v.number("particles", "polydispersity", p.polydispersity, kUnit);
+  v.number("particles", "friction", p.friction, kNonNegative);
+  v.number("particles", "restitution", p.restitution, Range{0.0, 1.0, true, false});
+  v.number("particles", "kn", p.kn, kPositive);
+  v.number("particles", "kt_over_kn", p.kt_over_kn, kNonNegative);
+  v.number("particles", "gamma_t_over_gamma_n", p.gamma_t_over_gamma_n, kNonNegative);
+  auto& r = s.run;
+  v.number("run", "dt", r.dt, Range{0.0, 0.1, true, false});
+  v.number("run", "settle_time", r.settle_time, kNonNegative);
+  v.integer("run", "sets", r.sets, Range{1.0, 1e6, false, false});
+  v.number("run", "set_time", r.set_time, kPositive);
+  v.integer("run", "seed", r.seed, Range{0.0, 9.2e18, false, false});
+  v.number("run", "sample_interval", r.sample_interval, kPositive);
+  v.number("run", "max_steady_wait", r.max_steady_wait, kNonNegative);
+  auto& m = s.measure;
+  v.number("measure", "bin_dy", m.bin_dy, kPositive);
+  v.number("measure", "bin_dz", m.bin_dz, kPositive);
+  v.number("measure", "fine_dy", m.fine_dy, kPositive);
+  v.string_list("measure", "fields", m.fields, profile_field_names());
+  v.number("measure", "q6_cutoff", m.q6_cutoff, kNonNegative);
+  v.number("measure", "q6_layer_height", m.q6_layer_height, kPositive);
+  v.choice("measure", "shear_rate_scheme", m.shear_rate_scheme, {"central", "forward"});
+  auto& n = s.continuum;
+  v.integer("continuum", "ny", n.ny, Range{2.0, 1e5, false, false});
+  v.integer("continuum", "nz", n.nz, Range{1.0, 1e5, false, false});
+  v.choice("continuum", "method", n.method, {"auto", "kinsol", "cvode"});
+  v.number("continuum", "tolerance", n.tolerance, Range{0.0, 1.0, true, true});
+  v.optional_number("continuum", "height", n.height, kPositive);
+  v.choice("continuum", "wall_condition", n.wall_condition, {"coulomb", "no_slip", "frictionless"});
+  v.number("continuum", "stretching", n.stretching, kUnit);
+}
+
+// Reads each key from a parsed TOML table, checking type and range.
+class TomlReader {
+ public:
+  TomlReader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+
+  void number(const char* table, const char* key, double& out, Range range) {
+    const toml::node* node = find(table, key);
+    if (!node) return;
+    double value;
+    if (auto f = node->as_floating_point()) {
+      value = f->get();
+    } else if (auto i = node->as_integer()) {
+      value = static_cast<double>(i->get());
+    } else {
+      fail(table, key, std::string("must be a number, got ") + type_name(*node));
+    }
+    check_range(table, key, value, range);
+    out = value;
+  }
+
+  void optional_number(const char* table, const char* key, std::optional<double>& out, Range range) {
+    if (!find(table, key)) return;
+    double value = 0.0;
+    number(table, key, value, range);
+    out = value;
+  }
+
+  void integer(const char* table, const char* key, std::int64_t& out, Range range) {
+    const toml::node* node = find(table, key);
+    if (!node) return;
+    auto i = node->as_integer();
+    if (!i) fail(table, key, std::string("must be an integer, got ") + type_name(*node));
+    check_range(table, key, static_cast<double>(i->get()), range);
+    out = i->get();
+  }
+
+  void choice(const char* table, const char* key, std::string& out,
+              std::initializer_list<const char*> allowed) {
+    const toml::node* node = find(table, key);
+    if (!node) return;
+    auto s = node->as_string();
+    if (!s) fail(table, key, std::string("must be a string, got ") + type_name(*node));
+    for (const char* a : allowed) {
+      if (s->get() == a) {
+        out = s->get();
+        return;
+      }
+    }
+    fail(table, key, "= \"" + s->get() + "\" is not one of " + join(allowed));
+  }
+
+  void string_list(const char* table, const char* key, std::vector<std::string>& out,
+                   const std::vector<std::string>& allowed) {
+    const toml::node* node = find(table, key);
+    if (!node) return;
+    auto array = node->as_array();
+    if (!array) fail(table, key, std::string("must be an array of strings, got ") + type_name(*node));
+    std::vector<std::string> values;
+    for (const toml::node& item : *array) {
+      auto s = item.as_string();
+      if (!s) fail(table, key, "must be an array of strings");
+      bool known = false;
+      for (const auto& a : allowed) known = known || a == s->get();
+      if (!known) fail(table, key, "has unknown field \"" + s->get() + "\" (known: " + join(allowed) + ")");
+      values.push_back(s->get());
+    }
+    out = values;
+  }
+
+  // After every key was read: anything left in the file is a typo or a key of another version.
+  void reject_unknown() const {
+    for (const auto& [table_name, node] : root_) {
+      std::string t(table_name.str());
+      auto table = node.as_table();
+      if (!table || !known_tables_.count(t)) {
+        throw Error(source_ + ": unknown " + (table ? "table [" + t + "]" : "key '" + t + "'") +
+                    " (known tables: [channel] [particles] [run] [measure] [continuum])");
+      }
+      for (const auto& [key, value] : *table) {
+        std::string k = t + "." + std::string(key.str());
+        if (!known_keys_.count(k)) throw Error(source_ + ": unknown key '" + k + "'");
+      }
+    }
+  }
+
+ private:
+  const toml::node* find(const char* table, const char* key) {
+    known_tables_.insert(table);
+    known_keys_.insert(std::string(table) + "." + key);
+    const toml::node* t = root_.get(table);
+    if (!t) return nullptr;
+    if (!t->is_table()) throw Error(source_ + ": '" + table + "' must be a table [" + table + "]");
+    return t->as_table()->get(key);
+  }
+
+  void check_range(const char* table, const char* key, double value, Range range) const {
+    if (!range.contains(value)) {
+      std::ostringstream s;
+      s << "= " << value << " is outside its allowed range " << range.text();
+      fail(table, key, s.str());
+    }
+  }
+
+  [[noreturn]] void fail(const char* table, const char* key, const std::string& what) const {
+    throw Error(source_ + ": " + table + "." + key + " " + what);
+  }
+
+  static std::string type_name(const toml::node& node) {
+    switch (node.type()) {
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a float";
+      case toml::node_type::boolean: return "a boolean";
+      case toml::node_type::array: return "an array";
+      case toml::node_type::table: return "a table";
+      default: return "a date or time";
+    }
+  }
+
+  template <class List>
+  static std::string join(const List& items) {
+    std::string out;
+    for (const auto& i : items) out += (out.empty() ? "" : ", ") + std::string(i);
+    return out;
+  }
+
+  const toml::table& root_;
+  std::string source_;
+  std::set<std::string> known_tables_, known_keys_;
+};
+
+// Collects (key, value) pairs.
+struct ValueCollector {
+  std::vector<std::pair<std::string, SceneValue>> values;
+  void number(const char* t, const char* k, double& v, Range) { add(t, k, v); }
+  void optional_number(const char* t, const char* k, std::optional<double>& v, Range) {
+    if (v) add(t, k, *v);
+  }
+  void integer(const char* t, const char* k, std::int64_t& v, Range) { add(t, k, v); }
+  void choice(const char* t, const char* k, std::string& v, std::initializer_list<const char*>) {
+    add(t, k, v);
+  }
+  void string_list(const char* t, const char* k, std::vector<std::string>& v,
+                   const std::vector<std::string>&) {
+    add(t, k, v);
+  }
+  void add(const char* t, const char* k, SceneValue v) {
+    values.emplace_back(std::string(t) + "." + k, std::move(v));
+  }
+};
+
+}  // namespace
+
+double inclination_rad(const ChannelSpec& channel) {
+  return channel.inclination_deg * 3.14159265358979323846 / 180.0;
+}
+
+Scene parse_scene(const std::string& toml_text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    throw Error(source + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) +
+                ": TOML syntax error: " + std::string(e.description()));
+  }
+  Scene scene;
+  TomlReader reader(root, source);
+  for_each_key(scene, reader);
+  reader.reject_unknown();
+  scene.source = source;
+  scene.toml = toml_text;
+  return scene;
+}
+
+Scene read_scene_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open scene file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), path);
+}
+
+std::vector<std::pair<std::string, SceneValue>> scene_values(const Scene& scene) {
+  Scene copy = scene;
+  ValueCollector collector;
+  for_each_key(copy, collector);
+  return collector.values;
+}
+
+std::string scene_to_toml(const Scene& scene) {
+  std::ostringstream out;
+  std::string table;
+  for (const auto& [dotted, value] : scene_values(scene)) {
+    auto dot = dotted.find('.');
+    std::string t = dotted.substr(0, dot), key = dotted.substr(dot + 1);
+    if (t != table) {
+      out << (table.empty() ? "" : "\n") << "[" << t << "]\n";
+      table = t;
+    }
+    out << key << " = ";
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, double>) out << format_number(v);
+          else if constexpr (std::is_same_v<T, std::int64_t>) out << v;
+          else if constexpr (std::is_same_v<T, std::string>) out << '"' << v << '"';
+          else {
+            out << "[";
+            for (std::size_t i = 0; i < v.size(); ++i) out << (i ? ", " : "") << '"' << v[i] << '"';
+            out << "]";
+          }
+        },
+        value);
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace granflow::io

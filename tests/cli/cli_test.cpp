@@ -1,0 +1,93 @@
+// End-to-end checks of the granflow command: exit codes and the one-line messages.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+
+#include "../io/test_files.hpp"
+
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& arguments) {
+  std::string command = std::string(GRANFLOW_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+TEST(Cli, HelpListsEveryCommand) {
+  Result r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* command : {"dem", "fit", "predict", "validate", "plot", "demo"}) EXPECT_THAT(r.output, HasSubstr(command));
+}
+
+TEST(Cli, EachCommandHasHelpWithItsContractArguments) {
+  EXPECT_THAT(run("dem --help").output, HasSubstr("--output"));
+  EXPECT_THAT(run("fit --help").output, HasSubstr("profiles"));
+  Result predict = run("predict --help");
+  EXPECT_EQ(predict.exit_code, 0);
+  EXPECT_THAT(predict.output, HasSubstr("--rheology"));
+  EXPECT_THAT(predict.output, HasSubstr("--q6"));
+  Result validate = run("validate --help");
+  EXPECT_THAT(validate.output, HasSubstr("--json"));
+  EXPECT_THAT(validate.output, HasSubstr("--max-error"));
+  EXPECT_EQ(run("demo --help").exit_code, 0);
+}
+
+TEST(Cli, UnknownCommandIsAUsageError) {
+  Result r = run("simulate");
+  EXPECT_EQ(r.exit_code, 64);
+  EXPECT_THAT(r.output, HasSubstr("simulate"));
+  EXPECT_EQ(run("").exit_code, 64);
+}
+
+TEST(Cli, MissingRequiredArgumentIsAUsageError) {
+  Result r = run("predict scene.toml");
+  EXPECT_EQ(r.exit_code, 64);
+  EXPECT_THAT(r.output, HasSubstr("--rheology"));
+}
+
+TEST(Cli, MissingFileIsNamedInOneLine) {
+  Result r = run("dem /nonexistent/scene.toml -o out.h5");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "granflow: /nonexistent/scene.toml: cannot open scene file\n");
+}
+
+TEST(Cli, BadSceneIsNamedInOneLine) {
+  granflow::testing::ScratchFolder dir;
+  std::ofstream(dir.file("bad.toml")) << "[channel]\nwidth = -10\n";
+  Result r = run("predict " + dir.file("bad.toml") + " --rheology x.json -o f.h5");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "granflow: " + dir.file("bad.toml") +
+                          ": channel.width = -10 is outside its allowed range (0, inf)\n");
+}
+
+TEST(Cli, BadRheologyFileIsNamed) {
+  granflow::testing::ScratchFolder dir;
+  std::ofstream(dir.file("ok.toml")) << "";
+  Result r = run("predict " + dir.file("ok.toml") + " --rheology " + dir.file("none.json") + " -o f.h5");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "granflow: " + dir.file("none.json") + ": cannot open rheology file\n");
+}
+
+TEST(Cli, DemoRunsWithoutArguments) {
+  Result r = run("demo");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, StartsWith("granflow demo"));
+}
+
+}  // namespace

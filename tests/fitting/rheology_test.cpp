@@ -1,0 +1,85 @@
+// The rheology laws, their q6 interpolation and the rheology file.
+#include "granflow/fitting/rheology.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "granflow/fitting/rheology_file.hpp"
+#include "granflow/io/error.hpp"
+
+namespace granflow::fitting {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kTable1 = GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json";
+
+TEST(Rheology, MuIsBetweenMuSAndMuMAndHalfwayAtI0) {
+  RheologyParameters p{0.08, 0.38, 0.73, 0.38, 0.59, 0.18, 1.18};
+  EXPECT_DOUBLE_EQ(friction_coefficient(0.0, p.mu_s, p.mu_m, p.I0), 0.38);
+  EXPECT_DOUBLE_EQ(friction_coefficient(p.I0, p.mu_s, p.mu_m, p.I0), 0.5 * (0.38 + 0.73));
+  EXPECT_NEAR(friction_coefficient(1e12, p.mu_s, p.mu_m, p.I0), 0.73, 1e-12);
+  // μ(I) inverts to I(μ).
+  double mu = std::tan(28.0 * M_PI / 180.0);
+  double I = inertial_number_for_friction(mu, p);
+  EXPECT_NEAR(friction_coefficient(I, p.mu_s, p.mu_m, p.I0), mu, 1e-14);
+}
+
+TEST(Rheology, PhiFollowsThePowerLaw) {
+  EXPECT_DOUBLE_EQ(volume_fraction(0.0, 0.59, 0.18, 1.18), 0.59);
+  EXPECT_NEAR(volume_fraction(0.5, 0.59, 0.18, 1.18), 0.59 - 0.18 * std::pow(0.5, 1.18), 1e-15);
+}
+
+TEST(Rheology, InterpolationIsLinearInQ6AndHitsBothStates) {
+  RheologyFile f = read_rheology_file(kTable1);
+  const Rheology& r = f.rheology;
+  EXPECT_DOUBLE_EQ(r.at(0.08).mu_s, 0.38);
+  EXPECT_DOUBLE_EQ(r.at(0.94).mu_s, 0.33);
+  EXPECT_DOUBLE_EQ(r.at(0.94).phi_max, 0.67);
+  double mid = 0.5 * (0.08 + 0.94);
+  EXPECT_NEAR(r.at(mid).mu_m, 0.5 * (0.73 + 0.56), 1e-15);
+  EXPECT_NEAR(r.at(mid).a, 0.5 * (0.18 + 0.08), 1e-15);
+  EXPECT_DOUBLE_EQ(r.at(mid).I0, 0.38);  // equal in both states
+  EXPECT_NEAR(r.mu(0.1, 0.94), 0.33 + 0.23 * 0.1 / 0.48, 1e-15);
+}
+
+std::string parse_error(const std::string& json) {
+  try {
+    parse_rheology(json, "r.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(RheologyFile, RoundTripKeepsEveryValue) {
+  RheologyFile f = read_rheology_file(kTable1);
+  f.disordered_fit.standard_error["mu_s"] = 0.01;
+  f.disordered_fit.n_points = 120;
+  f.disordered_fit.rms = 0.02;
+  RheologyFile g = parse_rheology(rheology_to_json(f), "round-trip");
+  EXPECT_EQ(g.rheology.disordered.mu_m, 0.73);
+  EXPECT_EQ(g.rheology.ordered.phi_max, 0.67);
+  EXPECT_EQ(g.disordered_fit.standard_error.at("mu_s"), 0.01);
+  EXPECT_EQ(*g.disordered_fit.n_points, 120);
+  EXPECT_EQ(*g.disordered_fit.rms, 0.02);
+  EXPECT_FALSE(g.ordered_fit.n_points.has_value());
+}
+
+TEST(RheologyFile, BadInputIsNamed) {
+  const std::string ok_ord = R"("ordered": {"q6": 0.94, "mu_s": 0.33, "mu_m": 0.56, "I0": 0.38, "phi_max": 0.67, "a": 0.08, "b": 1.18})";
+  EXPECT_EQ(parse_error("{" + ok_ord + "}"), "r.json: missing object \"disordered\"");
+  EXPECT_EQ(parse_error(R"({"disordered": {"q6": 0.08, "mu_m": 0.73, "I0": 0.38, "phi_max": 0.59, "a": 0.18, "b": 1.18}, )" + ok_ord + "}"),
+            "r.json: disordered.mu_s is missing");
+  EXPECT_EQ(parse_error(R"({"disordered": {"q6": 0.08, "mu_s": "x", "mu_m": 0.73, "I0": 0.38, "phi_max": 0.59, "a": 0.18, "b": 1.18}, )" + ok_ord + "}"),
+            "r.json: disordered.mu_s must be a number");
+  EXPECT_EQ(parse_error(R"({"disordered": {"q6": 0.08, "mu_s": 0.8, "mu_m": 0.73, "I0": 0.38, "phi_max": 0.59, "a": 0.18, "b": 1.18}, )" + ok_ord + "}"),
+            "r.json: disordered: needs 0 < mu_s < mu_m");
+  EXPECT_EQ(parse_error(R"({"disordered": {"q6": 0.98, "mu_s": 0.38, "mu_m": 0.73, "I0": 0.38, "phi_max": 0.59, "a": 0.18, "b": 1.18}, )" + ok_ord + "}"),
+            "r.json: ordered.q6 must be larger than disordered.q6 for the linear_q6 interpolation");
+  EXPECT_THAT(parse_error("{not json"), HasSubstr("r.json: not valid JSON"));
+  EXPECT_EQ(parse_error("[1]"), "r.json: a rheology file must be a JSON object");
+}
+
+}  // namespace
+}  // namespace granflow::fitting
