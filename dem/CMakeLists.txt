@@ -1,4 +1,7 @@
 # granflow_dem: the DEM engine of the channel and its measurements. Depends on io only.
-add_library(granflow_dem INTERFACE)
-target_include_directories(granflow_dem INTERFACE include)
-target_link_libraries(granflow_dem INTERFACE granflow_io)
+add_library(granflow_dem
+  src/coarse_grain.cpp
+  src/q6.cpp
+  src/sphere_bin_volume.cpp)
+target_include_directories(granflow_dem PUBLIC include)
+target_link_libraries(granflow_dem PUBLIC granflow_io)

@@ -1,0 +1,102 @@
+#pragma once
+// Coarse graining of DEM samples into cross-section profiles (DESIGN.md "Measurements").
+// Bins span the whole periodic length Lx, bin_dy in y (from the base top y = 0 up) and bin_dz in z
+// (from wall to wall). Within one averaging set every sample adds to per-bin sums; at the end of
+// the set the sums become fields, and the sets' fields become the mean and standard deviation of
+// the profiles file.
+//   φ      = Σ_samples Σ_i V_i∩bin / (S V_bin)                      (exact sphere–bin volumes)
+//   v̄      = Σ w_i m_i v_i / Σ w_i m_i,  w_i = V_i∩bin / V_i         (mass-weighted)
+//   σ      = −(1/(S V_bin)) [Σ w_i m_i v′_i ⊗ v′_i + Σ_c ℓ_c f_c ⊗ r_c]  (tension positive)
+//            with v′ = v − v̄ and ℓ_c the fraction of contact c's branch segment inside the bin
+//   u      = √(⟨|v′|²⟩/3),  P = −tr σ/3,  τ = −σ − Pδ,  |τ| = √(½ τ:τ),  μ = |τ|/P
+//   γ̇      = ∂v̄x/∂y (central differences; forward as in the paper on request),  I = γ̇ d/√(P/ρp)
+//   q6     = |⟨Ψ⟩|, q6_local = ⟨|Ψ|⟩ over samples, Ψ = the bin's mean ψ6 of particles with
+//            in-layer neighbours (see q6.hpp); n(y) from centroids in fine bins.
+#include <complex>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "granflow/dem/measurement_frame.hpp"
+#include "granflow/dem/q6.hpp"
+#include "granflow/io/profiles_file.hpp"
+
+namespace granflow::dem {
+
+struct BinGrid {
+  double length = 0.0, width = 0.0;  // Lx, Lz
+  double dy = 1.0, dz = 1.0, fine_dy = 0.05;
+  std::size_t ny = 0, nz = 0, n_fine = 0;
+
+  // Bins for y in [0, height) (height rounded up to whole bins); throws if bin_dz does not divide
+  // the width.
+  static BinGrid make(double length, double width, double height, double bin_dy, double bin_dz, double fine_dy);
+  double y_centre(std::size_t i) const { return (static_cast<double>(i) + 0.5) * dy; }
+  double z_centre(std::size_t k) const { return -0.5 * width + (static_cast<double>(k) + 0.5) * dz; }
+  double bin_volume() const { return length * dy * dz; }
+};
+
+// Which groups of sums a set of requested fields needs (nothing else is accumulated).
+struct FieldNeeds {
+  bool velocity = false, fluctuations = false, stress = false, q6 = false, fine = false;
+  static FieldNeeds for_fields(const std::set<std::string>& fields);
+};
+
+// The fields of one averaging set, each [ny][nz] (fine number density [n_fine][nz]).
+struct SetFields {
+  std::map<std::string, io::SectionMap> maps;
+  io::SectionMap fine_number_density;
+};
+
+struct CoarseGrainOptions {
+  std::set<std::string> fields;           // requested profile fields (all of them if empty)
+  InLayerNeighbourRule q6_rule;
+  bool forward_shear_rate = false;        // the paper's forward difference instead of central
+  double diameter = 1.0;                  // d in I = γ̇ d/√(P/ρp)
+};
+
+// Accumulates the samples of one averaging set.
+class CrossSectionAccumulator {
+ public:
+  CrossSectionAccumulator(const BinGrid& grid, const CoarseGrainOptions& options);
+
+  void add_sample(const MeasurementFrame& frame);
+  std::size_t samples() const { return samples_; }
+  // The set's fields; the accumulator can then be reset for the next set.
+  SetFields finish() const;
+  void reset();
+
+ private:
+  std::size_t index(std::size_t i, std::size_t k) const { return i * grid_.nz + k; }
+  void add_particles(const MeasurementFrame& frame);
+  void add_contacts(const MeasurementFrame& frame);
+  void add_order(const MeasurementFrame& frame);
+
+  BinGrid grid_;
+  CoarseGrainOptions options_;
+  FieldNeeds needs_;
+  std::size_t samples_ = 0;
+  std::vector<double> volume_, mass_;
+  std::vector<Vec3> momentum_;
+  std::vector<std::array<double, 6>> second_moment_;   // Σ w m v⊗v (xx, xy, xz, yy, yz, zz)
+  std::vector<std::array<double, 6>> contact_;         // Σ ℓ sym(f⊗r)
+  std::vector<std::complex<double>> psi_sum_;          // Σ_samples Ψ
+  std::vector<double> psi_abs_sum_, psi_abs2_sum_, psi_random_variance_;
+  std::vector<double> psi_samples_, with_neighbours_, without_neighbours_;
+  std::vector<double> fine_counts_;
+};
+
+// Mean and standard deviation (over sets, n − 1) of every field into a profiles struct; the grid,
+// the fine bins and the fields are set, the scene, provenance and measurement notes are left to
+// the caller.
+io::Profiles combine_sets(const BinGrid& grid, const std::vector<SetFields>& sets);
+
+// Fraction of the branch segment a → b (projected on y–z) inside each bin: calls
+// add(bin_i, bin_k, fraction) for every bin the segment crosses.
+template <class Add>
+void split_segment_over_bins(const BinGrid& grid, double ya, double za, double yb, double zb, Add&& add);
+
+}  // namespace granflow::dem
+
+#include "granflow/dem/detail/split_segment.hpp"

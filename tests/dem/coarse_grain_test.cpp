@@ -1,0 +1,181 @@
+#include "granflow/dem/coarse_grain.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lattices.hpp"
+
+namespace granflow::dem {
+namespace {
+
+using testing::add_particle;
+constexpr double kPi = 3.14159265358979323846;
+
+CoarseGrainOptions options_for(std::set<std::string> fields) {
+  CoarseGrainOptions o;
+  o.fields = std::move(fields);
+  return o;
+}
+
+// A simple cubic lattice of spacing a filling x in [0, L), y in [0, ny a), z in [−W/2, W/2),
+// shifted by (sx, sy, sz) so spheres straddle bin lines.
+MeasurementFrame simple_cubic(double a, double L, int layers, double W, Vec3 shift, Vec3 velocity = {}) {
+  MeasurementFrame f;
+  f.length = L;
+  f.width = W;
+  for (int i = 0; i < int(L / a); ++i)
+    for (int j = 0; j < layers; ++j)
+      for (int k = 0; k < int(W / a); ++k)
+        add_particle(f, {i * a + shift.x, j * a + shift.y, -0.5 * W + k * a + shift.z}, 1.0, velocity);
+  return f;
+}
+
+TEST(CoarseGrain, SimpleCubicVolumeFractionIsPiOverSix) {
+  MeasurementFrame f = simple_cubic(1.0, 6.0, 8, 6.0, {0.1, 0.37, 0.29});
+  BinGrid grid = BinGrid::make(6.0, 6.0, 8.0, 1.0, 1.0, 0.05);
+  CrossSectionAccumulator acc(grid, options_for({"phi"}));
+  acc.add_sample(f);
+  SetFields s = acc.finish();
+  const io::SectionMap& phi = s.maps.at("phi");
+  for (std::size_t i = 1; i + 1 < grid.ny; ++i)
+    for (std::size_t k = 1; k + 1 < grid.nz; ++k) EXPECT_NEAR(phi(i, k), kPi / 6.0, 0.005 * kPi / 6.0);
+}
+
+TEST(CoarseGrain, FccVolumeFractionIs07405) {
+  // FCC with touching spheres: cube side a = √2 d, four spheres per cube, φ = π/(3√2).
+  const double a = std::sqrt(2.0), L = 4 * a, W = 4 * a;
+  MeasurementFrame f;
+  f.length = L;
+  f.width = W;
+  const Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 4; ++k)
+        for (const Vec3& b : basis)
+          add_particle(f, {(i + b.x) * a + 0.05, (j + b.y) * a + 0.21, -0.5 * W + (k + b.z) * a + 0.13});
+  BinGrid grid = BinGrid::make(L, W, 6 * a, a, a, 0.05);
+  CrossSectionAccumulator acc(grid, options_for({"phi"}));
+  acc.add_sample(f);
+  const io::SectionMap& phi = acc.finish().maps.at("phi");
+  const double expected = kPi / (3.0 * std::sqrt(2.0));
+  EXPECT_NEAR(expected, 0.7405, 1e-4);
+  for (std::size_t i = 1; i + 1 < grid.ny; ++i)
+    for (std::size_t k = 1; k + 1 < grid.nz; ++k) EXPECT_NEAR(phi(i, k), expected, 0.005 * expected);
+}
+
+TEST(CoarseGrain, UniformlyMovingBlockHasNoStreamingStress) {
+  MeasurementFrame f = simple_cubic(1.0, 5.0, 6, 5.0, {0.2, 0.3, 0.4}, {3.0, -0.5, 0.25});
+  BinGrid grid = BinGrid::make(5.0, 5.0, 6.0, 1.0, 1.0, 0.05);
+  CrossSectionAccumulator acc(grid, {});
+  acc.add_sample(f);
+  acc.add_sample(f);
+  SetFields s = acc.finish();
+  for (std::size_t i = 0; i < grid.ny; ++i) {
+    for (std::size_t k = 0; k < grid.nz; ++k) {
+      if (std::isnan(s.maps.at("vx")(i, k))) continue;
+      EXPECT_NEAR(s.maps.at("vx")(i, k), 3.0, 1e-12);
+      EXPECT_NEAR(s.maps.at("vz")(i, k), 0.25, 1e-12);
+      for (const char* c : {"stress_xx", "stress_xy", "stress_yy", "stress_zz"})
+        EXPECT_NEAR(s.maps.at(c)(i, k), 0.0, 1e-10) << c;
+      // u = √(⟨|v|²⟩ − |v̄|²)/√3 cancels to round-off under the root: √ε |v| ≈ 5e-8 here.
+      EXPECT_LT(s.maps.at("u_rms")(i, k), 1.5e-8 * 3.1);
+    }
+  }
+}
+
+TEST(CoarseGrain, VerticalForceChainsGiveTheirNormalStress) {
+  // Simple cubic lattice; every vertical bond carries a repulsive force F. Per unit volume there
+  // is one such bond of length 1, so σyy = −F (compressive), the other components vanish, P = F/3.
+  const double F = 2.5;
+  MeasurementFrame f = simple_cubic(1.0, 6.0, 8, 6.0, {0.3, 0.0, 0.41});
+  const std::size_t n = f.size();
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = 0; b < n; ++b) {
+      const Vec3 &xa = f.position[a], &xb = f.position[b];
+      if (std::abs(xa.x - xb.x) < 1e-9 && std::abs(xa.z - xb.z) < 1e-9 && std::abs(xa.y - xb.y - 1.0) < 1e-9) {
+        // a sits on top of b: the force on a from b points up, r = x_a − x_b = +ŷ.
+        f.contacts.push_back({{0.0, F, 0.0}, {0.0, 1.0, 0.0}, xa, true});
+      }
+    }
+  }
+  BinGrid grid = BinGrid::make(6.0, 6.0, 8.0, 1.0, 1.0, 0.05);
+  CrossSectionAccumulator acc(grid, options_for({"stress_yy", "stress_xy", "pressure", "mu"}));
+  acc.add_sample(f);
+  SetFields s = acc.finish();
+  for (std::size_t i = 1; i + 2 < grid.ny; ++i) {
+    for (std::size_t k = 0; k < grid.nz; ++k) {
+      EXPECT_NEAR(s.maps.at("stress_yy")(i, k), -F, 1e-12);
+      EXPECT_NEAR(s.maps.at("stress_xy")(i, k), 0.0, 1e-12);
+      EXPECT_NEAR(s.maps.at("pressure")(i, k), F / 3.0, 1e-12);
+      // τ = diag(−F/3, 2F/3, −F/3): |τ| = √(½ · 6F²/9) = F/√3, μ = |τ|/P = √3.
+      EXPECT_NEAR(s.maps.at("mu")(i, k), std::sqrt(3.0), 1e-12);
+    }
+  }
+}
+
+TEST(CoarseGrain, SegmentFractionsSumToOneInsideTheGrid) {
+  BinGrid grid = BinGrid::make(10.0, 6.0, 10.0, 0.5, 0.3, 0.05);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> uy(1.0, 9.0), uz(-2.0, 2.0), step(-1.0, 1.0);
+  for (int t = 0; t < 200; ++t) {
+    double ya = uy(rng), za = uz(rng);
+    double sum = 0.0;
+    split_segment_over_bins(grid, ya, za, ya + step(rng), za + step(rng), [&](std::size_t, std::size_t, double fr) { sum += fr; });
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+  }
+}
+
+TEST(CoarseGrain, HexagonalLayerHasQ6OneInEveryOccupiedBin) {
+  MeasurementFrame f = testing::hexagonal_layer(10.0, 8, 2.4, 0.3, 0.1);
+  BinGrid grid = BinGrid::make(10.0, f.width, 4.0, 1.0, f.width / 4, 0.05);
+  CrossSectionAccumulator acc(grid, options_for({"q6", "q6_local"}));
+  acc.add_sample(f);
+  SetFields s = acc.finish();
+  int occupied = 0;
+  for (std::size_t k = 0; k < grid.nz; ++k) {
+    if (std::isnan(s.maps.at("q6")(2, k))) continue;
+    ++occupied;
+    EXPECT_NEAR(s.maps.at("q6")(2, k), 1.0, 1e-9);
+    EXPECT_NEAR(s.maps.at("q6_local")(2, k), 1.0, 1e-9);
+    EXPECT_EQ(s.maps.at("q6_excluded_fraction")(2, k), 0.0);
+  }
+  EXPECT_EQ(occupied, int(grid.nz));
+}
+
+// Independent random layers: each sample's bin mean Ψ is a sum of random phasors, so q6_local
+// sits at its Rayleigh floor √(π⟨|ψ|²⟩/(4n)), while the coherent q6 averages the phases away
+// as 1/√S. Tolerances: with 20 bins × S samples the estimate of a Rayleigh mean has a relative
+// standard error ≈ 0.52/√(20 S); 10 % covers more than 4σ at S = 64.
+TEST(CoarseGrain, RandomLayersSitAtTheNoiseFloors) {
+  std::mt19937_64 rng(17);
+  BinGrid grid = BinGrid::make(20.0, 10.0, 5.0, 1.0, 1.0, 0.05);
+  auto run = [&](int samples) {
+    CrossSectionAccumulator acc(grid, options_for({"q6", "q6_local"}));
+    for (int s = 0; s < samples; ++s) {
+      MeasurementFrame f = testing::random_layer(20.0, 10.0, 180, 2.5, rng);
+      acc.add_sample(f);
+    }
+    return acc.finish();
+  };
+  double q6_at[2] = {0, 0};
+  int index = 0;
+  for (int samples : {16, 256}) {
+    SetFields s = run(samples);
+    double q6 = 0, q6_local = 0, floor_q6 = 0, floor_local = 0;
+    for (std::size_t k = 0; k < grid.nz; ++k) {
+      q6 += s.maps.at("q6")(2, k);
+      q6_local += s.maps.at("q6_local")(2, k);
+      floor_q6 += s.maps.at("q6_noise_floor")(2, k);
+      floor_local += s.maps.at("q6_local_noise_floor")(2, k);
+    }
+    EXPECT_NEAR(q6_local / floor_local, 1.0, 0.1) << samples;
+    EXPECT_NEAR(q6 / floor_q6, 1.0, 0.35) << samples;  // only 10 bins, one S each: ±35 % is ~3σ
+    q6_at[index++] = q6 / double(grid.nz);
+  }
+  // 16× the samples: q6 falls by √16 = 4 (ratio ±30 %: it is a ratio of two noisy means).
+  EXPECT_NEAR(q6_at[0] / q6_at[1], 4.0, 1.2);
+}
+
+}  // namespace
+}  // namespace granflow::dem
