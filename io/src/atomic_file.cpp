@@ -16,7 +16,9 @@ void write_atomically(const std::string& target, const std::function<void(const 
   fs::path path(target);
   fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (!fs::is_directory(folder)) throw Error(target + ": folder " + folder.string() + " does not exist");
-  std::string temporary = (folder / ("." + path.filename().string() + ".tmp." + std::to_string(getpid()))).string();
+  std::string name = ".";
+  name.append(path.filename().string()).append(".tmp.").append(std::to_string(getpid()));
+  std::string temporary = (folder / name).string();
   try {
     write(temporary);
   } catch (...) {

@@ -12,7 +12,9 @@ Provenance make_provenance(int argc, const char* const* argv) {
   for (int i = 0; i < argc; ++i) {
     std::string arg = argv[i];
     bool quote = arg.empty() || arg.find_first_of(" \t\"'$") != std::string::npos;
-    p.command_line += (i ? " " : "") + (quote ? "'" + arg + "'" : arg);
+    if (i > 0) p.command_line.push_back(' ');
+    if (quote) p.command_line.append("'").append(arg).append("'");
+    else p.command_line.append(arg);
   }
   std::time_t now = std::time(nullptr);
   char stamp[32];
