@@ -1,4 +1,6 @@
-# granflow_continuum: the cross-section momentum balance and its SUNDIALS solvers.
-add_library(granflow_continuum INTERFACE)
-target_include_directories(granflow_continuum INTERFACE include)
-target_link_libraries(granflow_continuum INTERFACE granflow_fitting granflow_io)
+# granflow_continuum: the cross-section momentum balance, its SUNDIALS solvers, and the
+# comparison of a prediction with DEM profiles.
+add_library(granflow_continuum
+  src/validation.cpp)
+target_include_directories(granflow_continuum PUBLIC include)
+target_link_libraries(granflow_continuum PUBLIC granflow_fitting granflow_io)

@@ -1,0 +1,41 @@
+#pragma once
+// Comparison of a continuum prediction with the DEM profiles of the same scene (granflow
+// validate). The prediction is interpolated bilinearly from its cell centres to the DEM bin
+// centres (held at the edge value beyond the outermost cells, e.g. between the last cell centre and
+// the free surface). The measures, in the contract's names:
+//   vx_rel_l2           ‖v_c − v_d‖₂ / ‖v_d‖₂ over the flowing DEM bins
+//   centreline_rel_l2   the same on the centre line (the column(s) nearest z = 0)
+//   flow_rate_rel_error (Q_c − Q_d)/Q_d with Q = ∫∫ φ vx dy dz, each on its own grid
+//   phi_rel_l2          ‖φ_c − φ_d‖₂ / ‖φ_d‖₂ over the DEM bins inside the material
+//   fixed_bed_*         the height on the centre line below which vx stays under 2 % of its
+//                       surface value (0 when the base is sheared)
+// A DEM bin is inside the material where φ_d ≥ 0.3, and flowing where it is inside and
+// v_d ≥ 2 % of the largest DEM velocity.
+#include "granflow/io/field_file.hpp"
+#include "granflow/io/profiles_file.hpp"
+
+namespace granflow::continuum {
+
+struct ValidationReport {
+  double vx_rel_l2 = 0.0;
+  double centreline_rel_l2 = 0.0;
+  double flow_rate_rel_error = 0.0;
+  double phi_rel_l2 = 0.0;
+  double flow_rate_dem = 0.0, flow_rate_continuum = 0.0;
+  double fixed_bed_dem = 0.0, fixed_bed_continuum = 0.0;
+  std::size_t flowing_bins = 0, material_bins = 0;
+};
+
+constexpr double kMaterialVolumeFraction = 0.3;
+constexpr double kFlowingVelocityFraction = 0.02;
+
+ValidationReport compare_with_dem(const io::Profiles& dem, const io::Field& prediction);
+
+// Bilinear interpolation of a cell-centred map at (y, z), held constant beyond the outer centres.
+double interpolate(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const io::SectionMap& map, double yq, double zq);
+
+// Height below which the column's velocity stays under fraction × its top value (linear between
+// points; 0 when the lowest point already exceeds it).
+double fixed_bed_height(const Eigen::VectorXd& y, const Eigen::VectorXd& v, double fraction);
+
+}  // namespace granflow::continuum

@@ -1,0 +1,126 @@
+#include "granflow/continuum/validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granflow/io/error.hpp"
+
+namespace granflow::continuum {
+namespace {
+
+// Index i with x[i] ≤ q < x[i+1] and the weight of x[i+1], clamped to the ends.
+std::pair<Eigen::Index, double> bracket(const Eigen::VectorXd& x, double q) {
+  const Eigen::Index n = x.size();
+  if (n == 1 || q <= x[0]) return {0, 0.0};
+  if (q >= x[n - 1]) return {n - 2, 1.0};
+  Eigen::Index i = std::upper_bound(x.data(), x.data() + n, q) - x.data() - 1;
+  return {i, (q - x[i]) / (x[i + 1] - x[i])};
+}
+
+// The centre-line column(s): the one nearest z = 0, or the mean of the two straddling it.
+Eigen::VectorXd centre_line(const Eigen::VectorXd& z, const io::SectionMap& map) {
+  Eigen::Index nearest = 0;
+  for (Eigen::Index k = 1; k < z.size(); ++k)
+    if (std::abs(z[k]) < std::abs(z[nearest])) nearest = k;
+  for (Eigen::Index k = 0; k < z.size(); ++k) {
+    if (k != nearest && std::abs(std::abs(z[k]) - std::abs(z[nearest])) < 1e-9 * (1.0 + std::abs(z[k])))
+      return 0.5 * (map.col(nearest) + map.col(k));
+  }
+  return map.col(nearest);
+}
+
+// Q = Σ φ vx Δy Δz over a grid of cell centres (cell widths from midpoints between centres).
+double flow_rate(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const io::SectionMap& phi,
+                 const io::SectionMap& vx, double y_top, double z_half_width) {
+  auto widths = [](const Eigen::VectorXd& c, double lo, double hi) {
+    Eigen::VectorXd w(c.size());
+    for (Eigen::Index i = 0; i < c.size(); ++i) {
+      double a = i == 0 ? lo : 0.5 * (c[i - 1] + c[i]);
+      double b = i + 1 == c.size() ? hi : 0.5 * (c[i] + c[i + 1]);
+      w[i] = b - a;
+    }
+    return w;
+  };
+  Eigen::VectorXd wy = widths(y, 0.0, y_top), wz = widths(z, -z_half_width, z_half_width);
+  double q = 0.0;
+  for (Eigen::Index i = 0; i < y.size(); ++i)
+    for (Eigen::Index k = 0; k < z.size(); ++k)
+      if (std::isfinite(phi(i, k)) && std::isfinite(vx(i, k))) q += phi(i, k) * vx(i, k) * wy[i] * wz[k];
+  return q;
+}
+
+}  // namespace
+
+double interpolate(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const io::SectionMap& map, double yq, double zq) {
+  auto [i, wy] = bracket(y, yq);
+  auto [k, wz] = bracket(z, zq);
+  Eigen::Index i1 = std::min<Eigen::Index>(i + 1, y.size() - 1), k1 = std::min<Eigen::Index>(k + 1, z.size() - 1);
+  return (1 - wy) * ((1 - wz) * map(i, k) + wz * map(i, k1)) + wy * ((1 - wz) * map(i1, k) + wz * map(i1, k1));
+}
+
+double fixed_bed_height(const Eigen::VectorXd& y, const Eigen::VectorXd& v, double fraction) {
+  Eigen::Index top = v.size() - 1;
+  while (top > 0 && !std::isfinite(v[top])) --top;
+  double threshold = fraction * v[top];
+  if (!(v[0] < threshold)) return 0.0;
+  for (Eigen::Index i = 0; i < top; ++i) {
+    if (v[i + 1] >= threshold) return y[i] + (threshold - v[i]) / (v[i + 1] - v[i]) * (y[i + 1] - y[i]);
+  }
+  return y[top];
+}
+
+ValidationReport compare_with_dem(const io::Profiles& dem, const io::Field& prediction) {
+  const io::SectionMap& vd = dem.field("vx");
+  const io::SectionMap& phid = dem.field("phi");
+  const io::SectionMap& vc = prediction.map("vx");
+  const io::SectionMap& phic = prediction.map("phi");
+  if (prediction.attributes.count("height") == 0)
+    throw Error(prediction.scene.source + ": field has no height attribute");
+  const double H = prediction.attributes.at("height"), half = 0.5 * dem.scene.channel.width;
+  ValidationReport r;
+  double v_max = 0.0;
+  for (Eigen::Index i = 0; i < vd.rows(); ++i)
+    for (Eigen::Index k = 0; k < vd.cols(); ++k)
+      if (phid(i, k) >= kMaterialVolumeFraction && std::isfinite(vd(i, k))) v_max = std::max(v_max, vd(i, k));
+  double dv2 = 0, v2 = 0, dphi2 = 0, phi2 = 0;
+  io::SectionMap vc_at_bins(vd.rows(), vd.cols());
+  for (Eigen::Index i = 0; i < vd.rows(); ++i) {
+    for (Eigen::Index k = 0; k < vd.cols(); ++k) {
+      vc_at_bins(i, k) = interpolate(prediction.y, prediction.z, vc, dem.y[i], dem.z[k]);
+      if (!(phid(i, k) >= kMaterialVolumeFraction) || !std::isfinite(vd(i, k))) continue;
+      ++r.material_bins;
+      double pc = dem.y[i] <= H ? interpolate(prediction.y, prediction.z, phic, dem.y[i], dem.z[k]) : 0.0;
+      dphi2 += (pc - phid(i, k)) * (pc - phid(i, k));
+      phi2 += phid(i, k) * phid(i, k);
+      if (!(vd(i, k) > kFlowingVelocityFraction * v_max)) continue;
+      ++r.flowing_bins;
+      dv2 += (vc_at_bins(i, k) - vd(i, k)) * (vc_at_bins(i, k) - vd(i, k));
+      v2 += vd(i, k) * vd(i, k);
+    }
+  }
+  if (r.flowing_bins == 0) throw Error(dem.scene.source + ": the DEM profiles have no flowing bins to compare");
+  r.vx_rel_l2 = std::sqrt(dv2 / v2);
+  r.phi_rel_l2 = std::sqrt(dphi2 / phi2);
+  // Centre line: the DEM bins inside the material.
+  Eigen::VectorXd cd = centre_line(dem.z, vd), cc = centre_line(dem.z, vc_at_bins), cphi = centre_line(dem.z, phid);
+  double dc2 = 0, c2 = 0;
+  Eigen::Index top = 0;
+  for (Eigen::Index i = 0; i < cd.size(); ++i) {
+    if (!(cphi[i] >= kMaterialVolumeFraction) || !std::isfinite(cd[i])) continue;
+    top = i;
+    if (!(cd[i] > kFlowingVelocityFraction * v_max)) continue;
+    dc2 += (cc[i] - cd[i]) * (cc[i] - cd[i]);
+    c2 += cd[i] * cd[i];
+  }
+  r.centreline_rel_l2 = c2 > 0 ? std::sqrt(dc2 / c2) : 0.0;
+  r.fixed_bed_dem = fixed_bed_height(dem.y.head(top + 1), cd.head(top + 1), kFlowingVelocityFraction);
+  r.fixed_bed_continuum = fixed_bed_height(prediction.y, centre_line(prediction.z, vc), kFlowingVelocityFraction);
+  // Flow rates, each on its own grid: the DEM's bins reach the top of its bin grid.
+  double dem_top = dem.y[dem.y.size() - 1] + 0.5 * dem.scene.measure.bin_dy;
+  r.flow_rate_dem = flow_rate(dem.y, dem.z, phid, vd, dem_top, half);
+  r.flow_rate_continuum = flow_rate(prediction.y, prediction.z, phic, vc, H, half);
+  r.flow_rate_rel_error = (r.flow_rate_continuum - r.flow_rate_dem) / r.flow_rate_dem;
+  return r;
+}
+
+}  // namespace granflow::continuum

@@ -1,0 +1,1 @@
+granflow_test(validation_test SOURCES validation_test.cpp LIBS granflow_continuum)
