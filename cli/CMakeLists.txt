@@ -1,6 +1,8 @@
 # The granflow command: one file per subcommand.
 add_executable(granflow
   main.cpp
+  figures.cpp
+  gnuplot_figure.cpp
   dem_command.cpp
   demo_command.cpp
   fit_command.cpp

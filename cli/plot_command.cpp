@@ -1,12 +1,89 @@
 // granflow plot: figures of profiles, fits and predictions (PNG through gnuplot).
+//   granflow plot profiles P.h5... [--field F.h5...] -o DIR    centre-line profiles (paper Fig. 3)
+//   granflow plot section P.h5 [--field F.h5] -o DIR           q6 and vx maps (Fig. 4)
+//   granflow plot rheology P.h5... --rheology R.json -o DIR    μ–I, φ–I and parity (Figs. 5, 6)
+#include <iostream>
+
 #include "commands.hpp"
+#include "figures.hpp"
+#include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
 
 namespace granflow::cli {
+namespace {
+
+struct PlotOptions {
+  std::vector<std::string> profiles, fields;
+  std::string rheology, folder = "figures";
+  double disordered_below = 0.2, ordered_above = 0.93;
+};
+
+std::vector<io::Profiles> read_all(const std::vector<std::string>& paths) {
+  std::vector<io::Profiles> out;
+  for (const auto& p : paths) out.push_back(io::read_profiles(p));
+  return out;
+}
+
+std::vector<io::Field> read_fields(const std::vector<std::string>& paths, std::size_t expected) {
+  if (!paths.empty() && paths.size() != expected)
+    throw Error("plot: give one --field per profiles file (" + std::to_string(expected) + "), got " +
+                std::to_string(paths.size()));
+  std::vector<io::Field> out;
+  for (const auto& p : paths) out.push_back(io::read_field(p));
+  return out;
+}
+
+std::string label_of(const io::Profiles& p) {
+  std::ostringstream s;
+  s << "{/Symbol m}_{pw} = " << p.scene.channel.wall_friction << ", N = " << p.scene.particles.count
+    << ", {/Symbol b} = " << p.scene.channel.inclination_deg;
+  return s.str();
+}
+
+}  // namespace
 
 void add_plot_command(CLI::App& app, const Invocation&) {
+  auto o = std::make_shared<PlotOptions>();
   CLI::App* plot = app.add_subcommand("plot", "Draw figures of profiles, fits and predictions (PNG)");
-  plot->callback([] { throw Error("plot: figures are not built yet (issue #7)", ErrorKind::not_available); });
+  plot->require_subcommand(1);
+  auto common = [&](CLI::App* sub) {
+    sub->add_option("-o,--output", o->folder, "Folder for the PNG files and their gnuplot scripts")->capture_default_str();
+  };
+  CLI::App* profiles = plot->add_subcommand("profiles", "Centre-line vx, phi, q6 and n of a series of runs (Fig. 3)");
+  profiles->add_option("profiles", o->profiles, "Profiles files (HDF5)")->required();
+  profiles->add_option("--field", o->fields, "Continuum predictions, one per profiles file");
+  common(profiles);
+  profiles->callback([o] {
+    auto runs = read_all(o->profiles);
+    auto fields = read_fields(o->fields, runs.size());
+    std::vector<ProfileRun> series;
+    for (std::size_t r = 0; r < runs.size(); ++r) series.push_back({label_of(runs[r]), &runs[r], fields.empty() ? nullptr : &fields[r]});
+    std::cout << centreline_profiles_figure(series, o->folder) << "\n";
+  });
+  CLI::App* section = plot->add_subcommand("section", "Cross-section maps of q6 and vx, DEM beside continuum (Fig. 4)");
+  section->add_option("profiles", o->profiles, "Profiles file (HDF5)")->required()->expected(1);
+  section->add_option("--field", o->fields, "Continuum prediction of the same scene")->expected(0, 1);
+  common(section);
+  section->callback([o] {
+    auto runs = read_all(o->profiles);
+    auto fields = read_fields(o->fields, 1);
+    std::cout << cross_section_figure({label_of(runs[0]), &runs[0], fields.empty() ? nullptr : &fields[0]}, o->folder,
+                                      "cross_section")
+              << "\n";
+  });
+  CLI::App* rheology = plot->add_subcommand("rheology", "mu-I and phi-I with the fits, and predicted against measured (Figs. 5, 6)");
+  rheology->add_option("profiles", o->profiles, "Profiles files (HDF5)")->required();
+  rheology->add_option("--rheology", o->rheology, "Rheology file (JSON)")->required();
+  rheology->add_option("--disordered-below", o->disordered_below, "q6 threshold of the disordered bins")->capture_default_str();
+  rheology->add_option("--ordered-above", o->ordered_above, "q6 threshold of the ordered bins")->capture_default_str();
+  common(rheology);
+  rheology->callback([o] {
+    auto runs = read_all(o->profiles);
+    fitting::RheologyFile r = fitting::read_rheology_file(o->rheology);
+    auto points = rheology_points(runs);
+    std::cout << rheology_figure(points, r.rheology, o->disordered_below, o->ordered_above, o->folder) << "\n"
+              << parity_figure(points, r.rheology, o->disordered_below, o->ordered_above, o->folder) << "\n";
+  });
 }
 
 }  // namespace granflow::cli

@@ -17,18 +17,6 @@ std::pair<Eigen::Index, double> bracket(const Eigen::VectorXd& x, double q) {
   return {i, (q - x[i]) / (x[i + 1] - x[i])};
 }
 
-// The centre-line column(s): the one nearest z = 0, or the mean of the two straddling it.
-Eigen::VectorXd centre_line(const Eigen::VectorXd& z, const io::SectionMap& map) {
-  Eigen::Index nearest = 0;
-  for (Eigen::Index k = 1; k < z.size(); ++k)
-    if (std::abs(z[k]) < std::abs(z[nearest])) nearest = k;
-  for (Eigen::Index k = 0; k < z.size(); ++k) {
-    if (k != nearest && std::abs(std::abs(z[k]) - std::abs(z[nearest])) < 1e-9 * (1.0 + std::abs(z[k])))
-      return 0.5 * (map.col(nearest) + map.col(k));
-  }
-  return map.col(nearest);
-}
-
 // Q = Σ φ vx Δy Δz over a grid of cell centres (cell widths from midpoints between centres).
 double flow_rate(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const io::SectionMap& phi,
                  const io::SectionMap& vx, double y_top, double z_half_width) {
@@ -50,6 +38,17 @@ double flow_rate(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const io::S
 }
 
 }  // namespace
+
+Eigen::VectorXd centre_line(const Eigen::VectorXd& z, const io::SectionMap& map) {
+  Eigen::Index nearest = 0;
+  for (Eigen::Index k = 1; k < z.size(); ++k)
+    if (std::abs(z[k]) < std::abs(z[nearest])) nearest = k;
+  for (Eigen::Index k = 0; k < z.size(); ++k) {
+    if (k != nearest && std::abs(std::abs(z[k]) - std::abs(z[nearest])) < 1e-9 * (1.0 + std::abs(z[k])))
+      return 0.5 * (map.col(nearest) + map.col(k));
+  }
+  return map.col(nearest);
+}
 
 double interpolate(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const io::SectionMap& map, double yq, double zq) {
   auto [i, wy] = bracket(y, yq);

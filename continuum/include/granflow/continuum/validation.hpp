@@ -34,6 +34,9 @@ ValidationReport compare_with_dem(const io::Profiles& dem, const io::Field& pred
 // Bilinear interpolation of a cell-centred map at (y, z), held constant beyond the outer centres.
 double interpolate(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const io::SectionMap& map, double yq, double zq);
 
+// The centre-line profile: the column nearest z = 0, or the mean of the two straddling it.
+Eigen::VectorXd centre_line(const Eigen::VectorXd& z, const io::SectionMap& map);
+
 // Height below which the column's velocity stays under fraction × its top value (linear between
 // points; 0 when the lowest point already exceeds it).
 double fixed_bed_height(const Eigen::VectorXd& y, const Eigen::VectorXd& v, double fraction);

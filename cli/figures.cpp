@@ -1,0 +1,202 @@
+#include "figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "gnuplot_figure.hpp"
+#include "granflow/continuum/validation.hpp"
+
+namespace granflow::cli {
+namespace {
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// The columns of a map as [z][y] rows for GnuplotFigure::grid_data (x axis = z, y axis = y).
+std::vector<std::vector<double>> by_column(const io::SectionMap& map) {
+  std::vector<std::vector<double>> out(map.cols(), std::vector<double>(map.rows()));
+  for (Eigen::Index k = 0; k < map.cols(); ++k)
+    for (Eigen::Index i = 0; i < map.rows(); ++i) out[k][i] = map(i, k);
+  return out;
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out.push_back('\\');
+    out.push_back(c);
+  }
+  out.push_back('"');
+  return out;
+}
+
+}  // namespace
+
+std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, const std::string& folder) {
+  GnuplotFigure fig(1400, 420);
+  std::ostringstream plot[4];
+  const char* panels[4] = {"v_x", "{/Symbol f}", "q_6", "n"};
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const io::Profiles& p = *runs[r].dem;
+    std::string id = "run";
+    id.append(std::to_string(r));
+    auto centre = [&](const char* name) {
+      return p.mean.count(name) ? to_vector(continuum::centre_line(p.z, p.mean.at(name)))
+                                : std::vector<double>(p.y.size(), NAN);
+    };
+    fig.data(id, {to_vector(p.y), centre("vx"), centre("phi"), centre("q6")});
+    fig.data(id + "n", {to_vector(p.fine_y), to_vector(continuum::centre_line(p.z, p.fine_number_density))});
+    std::string colour = " lc " + std::to_string(r + 1);
+    std::string title = " title " + quoted(runs[r].label);
+    for (int c = 0; c < 3; ++c)
+      plot[c] << (r ? ", " : "") << "$" << id << " using " << c + 2 << ":1 with points pt 7 ps 0.6" << colour << title;
+    plot[3] << (r ? ", " : "") << "$" << id << "n using 2:1 with lines" << colour << title;
+    if (runs[r].prediction) {
+      const io::Field& f = *runs[r].prediction;
+      fig.data(id + "c", {to_vector(f.y), to_vector(continuum::centre_line(f.z, f.map("vx"))),
+                          to_vector(continuum::centre_line(f.z, f.map("phi"))),
+                          to_vector(continuum::centre_line(f.z, f.map("q6")))});
+      for (int c = 0; c < 3; ++c) plot[c] << ", $" << id << "c using " << c + 2 << ":1 with lines" << colour << " notitle";
+    }
+  }
+  std::ostringstream s;
+  s << "set multiplot layout 1,4 title 'centre-line profiles (points: DEM, lines: continuum)'\n"
+    << "set ylabel 'y/d'\nset key top right font ',8'\n";
+  s << "set format x '%.3g'\nset xtics font ',8'\n";
+  for (int c = 0; c < 4; ++c) {
+    if (c == 1) s << "unset key\n";
+    s << "set xlabel '" << panels[c] << "'\nplot " << plot[c].str() << "\n";
+  }
+  s << "unset multiplot\n";
+  fig.script(s.str());
+  return fig.render(folder, "centreline_profiles");
+}
+
+std::string cross_section_figure(const ProfileRun& run, const std::string& folder, const std::string& name) {
+  const io::Profiles& p = *run.dem;
+  GnuplotFigure fig(run.prediction ? 1000 : 520, 800);
+  fig.grid_data("dq6", to_vector(p.z), to_vector(p.y), by_column(p.field("q6")));
+  fig.grid_data("dvx", to_vector(p.z), to_vector(p.y), by_column(p.field("vx")));
+  std::ostringstream s;
+  s << "set multiplot layout 2," << (run.prediction ? 2 : 1) << " title " << quoted(run.label) << "\n"
+    << "set view map\nset size ratio -1\nset xlabel 'z/d'\nset ylabel 'y/d'\nset palette rgb 33,13,10\n";
+  auto panel = [&](const std::string& block, const std::string& title, const std::string& range) {
+    s << "set title " << quoted(title) << "\nset cbrange " << range << "\nplot $" << block << " using 1:2:3 with image notitle\n";
+  };
+  double vmax = p.field("vx").maxCoeff();
+  if (run.prediction) {
+    const io::Field& f = *run.prediction;
+    fig.grid_data("cq6", to_vector(f.z), to_vector(f.y), by_column(f.map("q6")));
+    fig.grid_data("cvx", to_vector(f.z), to_vector(f.y), by_column(f.map("vx")));
+    vmax = std::max(vmax, f.map("vx").maxCoeff());
+  }
+  std::ostringstream vrange;
+  vrange << "[0:" << vmax << "]";
+  panel("dq6", "q_6, DEM", "[0:1]");
+  if (run.prediction) panel("cq6", "q_6, continuum input", "[0:1]");
+  panel("dvx", "v_x, DEM", vrange.str());
+  if (run.prediction) panel("cvx", "v_x, continuum", vrange.str());
+  s << "unset multiplot\n";
+  fig.script(s.str());
+  return fig.render(folder, name);
+}
+
+namespace {
+
+// Splits points into disordered / ordered / partially ordered columns of (I, mu, phi, q6).
+void add_groups(GnuplotFigure& fig, const std::vector<RheologyPoint>& points, double below, double above) {
+  std::vector<std::vector<double>> groups[3];
+  for (auto& g : groups) g.assign(4, {});
+  for (const RheologyPoint& p : points) {
+    int g = p.q6 < below ? 0 : (p.q6 > above ? 1 : 2);
+    groups[g][0].push_back(p.I);
+    groups[g][1].push_back(p.mu);
+    groups[g][2].push_back(p.phi);
+    groups[g][3].push_back(p.q6);
+  }
+  fig.data("dis", groups[0]);
+  fig.data("ord", groups[1]);
+  fig.data("part", groups[2]);
+}
+
+}  // namespace
+
+std::vector<RheologyPoint> rheology_points(const std::vector<io::Profiles>& runs) {
+  std::vector<RheologyPoint> points;
+  for (const io::Profiles& p : runs) {
+    const auto &I = p.field("inertial_number"), &mu = p.field("mu"), &phi = p.field("phi"), &q6 = p.field("q6");
+    for (Eigen::Index i = 0; i < I.rows(); ++i)
+      for (Eigen::Index k = 0; k < I.cols(); ++k)
+        if (I(i, k) > 0 && mu(i, k) > 0 && phi(i, k) > 0 && std::isfinite(q6(i, k)))
+          points.push_back({I(i, k), mu(i, k), phi(i, k), q6(i, k)});
+  }
+  return points;
+}
+
+std::string rheology_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,
+                            double disordered_below, double ordered_above, const std::string& folder) {
+  GnuplotFigure fig(1100, 450);
+  add_groups(fig, points, disordered_below, ordered_above);
+  double I_min = 1.0, I_max = 1e-3;
+  for (const RheologyPoint& p : points) I_min = std::min(I_min, p.I), I_max = std::max(I_max, p.I);
+  const auto& d = rheology.disordered;
+  const auto& o = rheology.ordered;
+  std::ostringstream s;
+  s.precision(10);
+  s << "mu(I, ms, mm, I0) = ms + (mm - ms) * I / (I + I0)\nphi(I, pm, a, b) = pm - a * I**b\n"
+    << "set multiplot layout 1,2\nset logscale x\nset xlabel 'I'\nset key bottom right\nset samples 400\n"
+    << "set xrange [" << 0.5 * I_min << ":" << 2.0 * I_max << "]\n"
+    << "set ylabel '{/Symbol m}'\nplot $dis using 1:2 with points pt 7 ps 0.5 lc 1 title 'disordered (q_6 < "
+    << disordered_below << ")', $ord using 1:2 with points pt 6 ps 0.6 lc 2 title 'ordered (q_6 > " << ordered_above
+    << ")', mu(x," << d.mu_s << "," << d.mu_m << "," << d.I0 << ") lc 1 lw 2 title 'fit, disordered', mu(x," << o.mu_s
+    << "," << o.mu_m << "," << o.I0 << ") lc 2 lw 2 dt 2 title 'fit, ordered'\n"
+    << "set ylabel '{/Symbol f}'\nset key top right\nplot $dis using 1:3 with points pt 7 ps 0.5 lc 1 notitle, "
+    << "$ord using 1:3 with points pt 6 ps 0.6 lc 2 notitle, phi(x," << d.phi_max << "," << d.a << "," << d.b
+    << ") lc 1 lw 2 notitle, phi(x," << o.phi_max << "," << o.a << "," << o.b << ") lc 2 lw 2 dt 2 notitle\n"
+    << "unset multiplot\n";
+  fig.script(s.str());
+  return fig.render(folder, "rheology_mu_phi_I");
+}
+
+std::string parity_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,
+                          double disordered_below, double ordered_above, const std::string& folder) {
+  // Columns per group: measured μ, predicted μ, measured φ, predicted φ.
+  const char* names[3] = {"dis", "ord", "part"};
+  std::vector<std::vector<double>> groups[3];
+  for (auto& g : groups) g.assign(4, {});
+  double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+  for (const RheologyPoint& p : points) {
+    int g = p.q6 < disordered_below ? 0 : (p.q6 > ordered_above ? 1 : 2);
+    double values[4] = {p.mu, rheology.mu(p.I, p.q6), p.phi, rheology.phi(p.I, p.q6)};
+    for (int c = 0; c < 4; ++c) {
+      groups[g][c].push_back(values[c]);
+      lo[c / 2] = std::min(lo[c / 2], values[c]);
+      hi[c / 2] = std::max(hi[c / 2], values[c]);
+    }
+  }
+  GnuplotFigure fig(1000, 480);
+  for (int g = 0; g < 3; ++g) fig.data(names[g], groups[g]);
+  std::ostringstream s;
+  auto range = [&](int c) {
+    double pad = 0.05 * (hi[c] - lo[c]) + 1e-3;
+    std::ostringstream text;
+    text << "[" << lo[c] - pad << ":" << hi[c] + pad << "]";
+    return text.str();
+  };
+  auto panel = [&](int c, const char* label) {
+    s << "set xrange " << range(c / 2) << "\nset yrange " << range(c / 2) << "\n"
+      << "set xlabel '" << label << " (DEM)'\nset ylabel '" << label << "_{th}'\n"
+      << "plot $dis using " << c + 1 << ":" << c + 2 << " with points pt 7 ps 0.6 lc 1 title 'disordered', "
+      << "$ord using " << c + 1 << ":" << c + 2 << " with points pt 6 ps 0.7 lc 2 title 'ordered', "
+      << "$part using " << c + 1 << ":" << c + 2 << " with points pt 4 ps 0.7 lw 2 lc 3 title 'partially ordered', "
+      << "x lc 0 notitle, 1.1*x lc 0 dt 2 title '±10 %', 0.9*x lc 0 dt 2 notitle\n";
+  };
+  s << "set multiplot layout 1,2\nset key top left font ',8'\nset size ratio 1\n";
+  panel(0, "{/Symbol m}");
+  panel(2, "{/Symbol f}");
+  s << "unset multiplot\n";
+  fig.script(s.str());
+  return fig.render(folder, "rheology_parity");
+}
+
+}  // namespace granflow::cli

@@ -1,0 +1,38 @@
+#pragma once
+// The figures of the reference paper, drawn from granflow's files (PNG through gnuplot):
+//   Fig. 3  centre-line profiles of vx, φ, q6 and n for a series of runs, DEM points with the
+//           continuum prediction as lines;
+//   Fig. 4  cross-section maps of q6 and vx, DEM beside continuum;
+//   Fig. 5  μ–I and φ–I of the ordered and disordered bins with both fits;
+//   Fig. 6  predicted against measured μ and φ with the ±10 % band.
+#include <string>
+#include <vector>
+
+#include "granflow/fitting/rheology.hpp"
+#include "granflow/io/field_file.hpp"
+#include "granflow/io/profiles_file.hpp"
+
+namespace granflow::cli {
+
+struct ProfileRun {
+  std::string label;
+  const io::Profiles* dem = nullptr;
+  const io::Field* prediction = nullptr;  // may be null
+};
+
+// One coarse-grained bin as the rheology figures see it.
+struct RheologyPoint {
+  double I, mu, phi, q6;
+};
+
+std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, const std::string& folder);
+// Every bin of the profiles with finite, positive I, μ, φ and a q6.
+std::vector<RheologyPoint> rheology_points(const std::vector<io::Profiles>& runs);
+
+std::string cross_section_figure(const ProfileRun& run, const std::string& folder, const std::string& name);
+std::string rheology_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,
+                            double disordered_below, double ordered_above, const std::string& folder);
+std::string parity_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,
+                          double disordered_below, double ordered_above, const std::string& folder);
+
+}  // namespace granflow::cli
