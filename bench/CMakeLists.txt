@@ -1,2 +1,6 @@
 # Benchmarks print tables (Google Benchmark or a bench program); `make bench` builds them.
 add_custom_target(benchmarks)
+
+add_executable(coarse_grain_bench coarse_grain_bench.cpp)
+target_link_libraries(coarse_grain_bench PRIVATE granflow_dem benchmark::benchmark)
+add_dependencies(benchmarks coarse_grain_bench)

@@ -30,7 +30,7 @@ double cut_disc_integral(double R, double t, double s0, double s1) {
   double theta0 = std::asin(std::clamp(s0 / s_star, -1.0, 1.0));
   double theta1 = std::asin(std::clamp(s1 / s_star, -1.0, 1.0));
   // Composite rule: the integrand varies on the scale |t|/s* near θ = ±π/2 when t is small.
-  constexpr int kPanels = 4;
+  constexpr int kPanels = 2;
   double h = (theta1 - theta0) / kPanels, sum = 0.0;
   for (int p = 0; p < kPanels; ++p) {
     double mid = theta0 + (p + 0.5) * h, half = 0.5 * h;
