@@ -1,4 +1,13 @@
 # granflow_dem: the DEM engine of the channel and its measurements. Depends on io only.
-add_library(granflow_dem INTERFACE)
-target_include_directories(granflow_dem INTERFACE include)
-target_link_libraries(granflow_dem INTERFACE granflow_io)
+add_library(granflow_dem
+  src/bumpy_base.cpp
+  src/checkpoint.cpp
+  src/contacts.cpp
+  src/neighbour_list.cpp
+  src/particle_insertion.cpp
+  src/particle_state.cpp
+  src/settling.cpp
+  src/simulation.cpp
+  src/snapshot.cpp)
+target_include_directories(granflow_dem PUBLIC include)
+target_link_libraries(granflow_dem PUBLIC granflow_io OpenMP::OpenMP_CXX)

@@ -16,4 +16,5 @@ endfunction()
 
 add_subdirectory(io)
 add_subdirectory(fitting)
+add_subdirectory(dem)
 add_subdirectory(cli)

@@ -1,0 +1,56 @@
+#pragma once
+// Cell list + Verlet neighbour list with a skin (LAMMPS "neighbor SKIN bin", half list,
+// newton on). At each rebuild the particles are wrapped into the periodic x range, re-sorted in
+// cell order (so neighbours are near each other in memory), and every pair closer than
+// r_i + r_j + skin is listed once, as a compact entry that carries its contact history. Flowing
+// particles near the base get a second list of base spheres. Histories of touching contacts are
+// carried across rebuilds by permanent particle id. The list stays valid while no particle has
+// moved more than skin/2 since the rebuild (two particles then approach by at most the skin).
+#include <cstdint>
+#include <vector>
+
+#include "granflow/dem/bumpy_base.hpp"
+#include "granflow/dem/particle_state.hpp"
+
+namespace granflow::dem {
+
+// A neighbour j of particle i (j > i in the half list): x_i − x_j − image·Lx is their separation
+// for the list's lifetime. shear is the tangential history Δs of i against j; all zero when the
+// pair is not touching.
+struct PairEntry {
+  std::int32_t j;
+  std::int32_t image;
+  double shear[3];
+};
+
+// A base sphere k near particle i, with i's history against it.
+struct BaseEntry {
+  std::int32_t k;
+  std::int32_t image;
+  double shear[3];
+};
+
+class NeighbourList {
+ public:
+  // Rebuilds everything (see above): permutes `state` into cell order. Lx is the periodic length,
+  // Lz the width (walls at ±Lz/2), skin the Verlet skin, threads the number of work ranges.
+  void build(ParticleState& state, const BumpyBase& base, double Lx, double Lz, double skin, int threads);
+
+  // Pairs of particle i: pairs[pair_offset[i] .. pair_offset[i+1]).
+  std::vector<std::int32_t> pair_offset;
+  std::vector<PairEntry> pairs;
+  std::vector<std::int32_t> base_offset;
+  std::vector<BaseEntry> base_pairs;
+  // Particle ranges with equal work, one per thread: [thread_begin[t], thread_begin[t+1]).
+  std::vector<std::int32_t> thread_begin;
+  // Positions at the rebuild, for the displacement test.
+  std::vector<double> x0, y0, z0;
+  double skin = 0.0;
+  std::int64_t builds = 0;
+
+ private:
+  std::vector<std::int32_t> cell_of_, cell_start_, order_, index_of_id_;
+  std::vector<std::int32_t> base_cell_start_, base_sorted_;
+};
+
+}  // namespace granflow::dem

@@ -1,0 +1,446 @@
+// The DEM time loop: velocity Verlet, neighbour rebuilds, and the force loop over pairs, base
+// spheres and sidewalls, threaded with per-thread force buffers.
+#include "granflow/dem/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "granflow/dem/particle_insertion.hpp"
+#include "granflow/io/error.hpp"
+
+namespace granflow::dem {
+
+Model model_from_scene(const io::Scene& scene) {
+  Model m;
+  m.length = scene.channel.length;
+  m.width = scene.channel.width;
+  m.gravity = {0.0, -1.0, 0.0};
+  const auto& p = scene.particles;
+  m.particle_law.kn = p.kn;
+  m.particle_law.kt = p.kn * p.kt_over_kn;
+  m.particle_law.damping_factor = restitution_damping_factor(p.restitution);
+  m.particle_law.gamma_t_over_gamma_n = p.gamma_t_over_gamma_n;
+  m.particle_law.mu = p.friction;
+  m.wall_law = m.particle_law;
+  m.wall_law.mu = scene.channel.wall_friction;
+  m.dt = scene.run.dt;
+  m.density = io::kParticleDensity;
+  return m;
+}
+
+std::array<double, 3> gravity_at_inclination(double beta) { return {std::sin(beta), -std::cos(beta), 0.0}; }
+
+Simulation::Simulation(const Model& model, ParticleState particles, BumpyBase base, int threads)
+    : model_(model), state_(std::move(particles)), base_(std::move(base)) {
+  if (model_.wall_law.mu > 0.0) {
+    state_.wall_lo_shear.assign(3 * state_.size(), 0.0);
+    state_.wall_hi_shear.assign(3 * state_.size(), 0.0);
+  } else {
+    state_.wall_lo_shear.clear();
+    state_.wall_hi_shear.clear();
+  }
+  set_threads(threads);
+}
+
+Simulation::Simulation(const Model& model, ParticleState particles, BumpyBase base, NeighbourList list, double time,
+                       std::int64_t steps, const std::string& rng_state, int threads)
+    : model_(model),
+      state_(std::move(particles)),
+      base_(std::move(base)),
+      list_(std::move(list)),
+      list_valid_(true),
+      time_(time),
+      steps_(steps) {
+  std::istringstream in(rng_state);
+  in >> rng_;
+  if (!in) throw Error("checkpoint: unreadable random-number state");
+  set_threads(threads);
+  // The work ranges depend on the thread count: recompute them for this run.
+  if (static_cast<int>(list_.thread_begin.size()) != threads_ + 1) list_valid_ = false;
+}
+
+Simulation Simulation::channel(const io::Scene& scene, int threads) {
+  std::mt19937_64 rng(static_cast<std::uint64_t>(scene.run.seed));
+  BumpyBase base = make_bumpy_base(scene.channel.length, scene.channel.width, scene.channel.base_thickness,
+                                   scene.particles.diameter, rng);
+  ParticleState particles = insert_particles(scene, base, rng);
+  Simulation sim(model_from_scene(scene), std::move(particles), std::move(base), threads);
+  sim.rng_ = rng;
+  return sim;
+}
+
+void Simulation::set_threads(int threads) {
+  threads_ = threads > 0 ? threads : omp_get_max_threads();
+  buffers_.assign(static_cast<std::size_t>(threads_), {});
+  if (threads_ > 1)
+    for (auto& b : buffers_) b.assign(6 * state_.size(), 0.0);
+  max_displacement_sq_.assign(static_cast<std::size_t>(threads_), 0.0);
+  list_valid_ = list_valid_ && static_cast<int>(list_.thread_begin.size()) == threads_ + 1;
+}
+
+void Simulation::set_model(const Model& model) {
+  if ((model.wall_law.mu > 0.0) != (model_.wall_law.mu > 0.0) || model.skin != model_.skin)
+    throw Error("set_model: the wall friction kind and the skin cannot change during a run", ErrorKind::internal);
+  model_ = model;
+}
+
+std::string Simulation::rng_state() const {
+  std::ostringstream out;
+  out << rng_;
+  return out.str();
+}
+
+void Simulation::rebuild() {
+  list_.build(state_, base_, model_.length, model_.width, model_.skin, threads_);
+  list_valid_ = true;
+}
+
+// Contact forces of thread t's particle range into the given arrays (zeroed by the caller).
+template <bool kFriction, bool kWallFriction>
+void Simulation::forces(int t, double* fx, double* fy, double* fz, double* tx, double* ty, double* tz) {
+  const std::int32_t begin = list_.thread_begin[static_cast<std::size_t>(t)];
+  const std::int32_t end = list_.thread_begin[static_cast<std::size_t>(t) + 1];
+  const double* x = state_.x.data();
+  const double* y = state_.y.data();
+  const double* z = state_.z.data();
+  const double* vx = state_.vx.data();
+  const double* vy = state_.vy.data();
+  const double* vz = state_.vz.data();
+  const double* wx = state_.wx.data();
+  const double* wy = state_.wy.data();
+  const double* wz = state_.wz.data();
+  const double* px = state_.px.data();
+  const double* py = state_.py.data();
+  const double* pz = state_.pz.data();
+  const double* qx = state_.qx.data();
+  const double* qy = state_.qy.data();
+  const double* qz = state_.qz.data();
+  const double* rad = state_.radius.data();
+  const double* mass = state_.mass.data();
+  const std::int32_t* offset = list_.pair_offset.data();
+  PairEntry* pairs = list_.pairs.data();
+  const std::int32_t* base_offset = list_.base_offset.data();
+  BaseEntry* base_pairs = list_.base_pairs.data();
+  const double Lx = model_.length, half_width = 0.5 * model_.width, dt = model_.dt;
+  const ContactLaw law = model_.particle_law;
+  const ContactLaw wall_law = model_.wall_law;
+
+  for (std::int32_t i = begin; i < end; ++i) {
+    const double xi = x[i], yi = y[i], zi = z[i];
+    const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
+    const double ri = rad[i], mi = mass[i];
+    const double rwx = ri * wx[i], rwy = ri * wy[i], rwz = ri * wz[i];
+    const double pxi = px[i], pyi = py[i], pzi = pz[i];
+    const double rqx = ri * qx[i], rqy = ri * qy[i], rqz = ri * qz[i];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0, txi = 0.0, tyi = 0.0, tzi = 0.0;
+
+    // Particle pairs (half list: the force on j is the opposite).
+    for (std::int32_t a = offset[i]; a < offset[i + 1]; ++a) {
+      PairEntry& e = pairs[a];
+      const std::int32_t j = e.j;
+      ContactGeometry g;
+      g.dx = xi - x[j] - e.image * Lx;
+      g.dy = yi - y[j];
+      g.dz = zi - z[j];
+      g.rsq = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
+      g.radsum = ri + rad[j];
+      if (g.rsq >= g.radsum * g.radsum) {
+        if constexpr (kFriction) {
+          if (e.shear[0] != 0.0 || e.shear[1] != 0.0 || e.shear[2] != 0.0) e.shear[0] = e.shear[1] = e.shear[2] = 0.0;
+        }
+        continue;
+      }
+      const double rj = rad[j];
+      g.vx = vxi - vx[j];
+      g.vy = vyi - vy[j];
+      g.vz = vzi - vz[j];
+      g.wx = rwx + rj * wx[j];
+      g.wy = rwy + rj * wy[j];
+      g.wz = rwz + rj * wz[j];
+      g.px = pxi - px[j];
+      g.py = pyi - py[j];
+      g.pz = pzi - pz[j];
+      g.qx = rqx + rj * qx[j];
+      g.qy = rqy + rj * qy[j];
+      g.qz = rqz + rj * qz[j];
+      const double mj = mass[j];
+      g.m_eff = mi * mj / (mi + mj);
+      const ContactForce c = l3_contact_force<kFriction>(law, g, dt, e.shear, true);
+      fxi += c.fx, fyi += c.fy, fzi += c.fz;
+      fx[j] -= c.fx, fy[j] -= c.fy, fz[j] -= c.fz;
+      if constexpr (kFriction) {
+        txi -= ri * c.tx, tyi -= ri * c.ty, tzi -= ri * c.tz;
+        tx[j] -= rj * c.tx, ty[j] -= rj * c.ty, tz[j] -= rj * c.tz;
+      }
+    }
+
+    // Base spheres (fixed: infinite mass, at rest, m_eff = m_i).
+    for (std::int32_t a = base_offset[i]; a < base_offset[i + 1]; ++a) {
+      BaseEntry& e = base_pairs[a];
+      const std::size_t k = static_cast<std::size_t>(e.k);
+      ContactGeometry g;
+      g.dx = xi - base_.x[k] - e.image * Lx;
+      g.dy = yi - base_.y[k];
+      g.dz = zi - base_.z[k];
+      g.rsq = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
+      g.radsum = ri + base_.radius;
+      if (g.rsq >= g.radsum * g.radsum) {
+        if constexpr (kFriction) e.shear[0] = e.shear[1] = e.shear[2] = 0.0;
+        continue;
+      }
+      g.vx = vxi, g.vy = vyi, g.vz = vzi;
+      g.wx = rwx, g.wy = rwy, g.wz = rwz;
+      g.px = pxi, g.py = pyi, g.pz = pzi;
+      g.qx = rqx, g.qy = rqy, g.qz = rqz;
+      g.m_eff = mi;
+      const ContactForce c = l3_contact_force<kFriction>(law, g, dt, e.shear, true);
+      fxi += c.fx, fyi += c.fy, fzi += c.fz;
+      if constexpr (kFriction) txi -= ri * c.tx, tyi -= ri * c.ty, tzi -= ri * c.tz;
+    }
+
+    // Sidewalls: planes z = ∓Lz/2, normal +z (lower) and −z (upper); only touching particles.
+    for (int side = 0; side < 2; ++side) {
+      const double h = side == 0 ? zi + half_width : half_width - zi;  // distance to the plane
+      double* shear = nullptr;
+      if constexpr (kWallFriction)
+        shear = (side == 0 ? state_.wall_lo_shear.data() : state_.wall_hi_shear.data()) + 3 * static_cast<std::size_t>(i);
+      if (h >= ri) {
+        if constexpr (kWallFriction) shear[0] = shear[1] = shear[2] = 0.0;
+        continue;
+      }
+      ContactGeometry g;
+      g.dx = 0.0, g.dy = 0.0, g.dz = side == 0 ? h : -h;
+      g.rsq = h * h;
+      g.radsum = ri;
+      g.vx = vxi, g.vy = vyi, g.vz = vzi;
+      g.wx = rwx, g.wy = rwy, g.wz = rwz;
+      g.px = pxi, g.py = pyi, g.pz = pzi;
+      g.qx = rqx, g.qy = rqy, g.qz = rqz;
+      g.m_eff = mi;
+      const ContactForce c = l3_contact_force<kWallFriction>(wall_law, g, dt, shear, true);
+      fxi += c.fx, fyi += c.fy, fzi += c.fz;
+      if constexpr (kWallFriction) txi -= ri * c.tx, tyi -= ri * c.ty, tzi -= ri * c.tz;
+    }
+
+    fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
+    tx[i] += txi, ty[i] += tyi, tz[i] += tzi;
+  }
+}
+
+void Simulation::step(std::int64_t n) {
+  if (n > 0) run_steps(n);
+}
+
+void Simulation::run_steps(std::int64_t n) {
+  const std::size_t count = state_.size();
+  if (!list_valid_) rebuild();
+  if (threads_ > 1)
+    for (auto& b : buffers_)
+      if (b.size() != 6 * count) b.assign(6 * count, 0.0);
+  for (auto* a : {&state_.px, &state_.py, &state_.pz, &state_.qx, &state_.qy, &state_.qz})
+    if (a->size() != count) a->assign(count, 0.0);
+  const double dt = model_.dt, half_dt = 0.5 * dt;
+  const double gx = model_.gravity[0], gy = model_.gravity[1], gz = model_.gravity[2];
+  const double limit_sq = 0.25 * model_.skin * model_.skin;
+  const bool friction = model_.particle_law.mu > 0.0;
+  const bool wall_friction = model_.wall_law.mu > 0.0;
+  ParticleState& s = state_;
+
+#pragma omp parallel num_threads(threads_)
+  {
+    const int t = omp_get_thread_num();
+    const int team = omp_get_num_threads();
+    // This thread's static range, for integration and the reduction of the force buffers.
+    const std::size_t begin = count * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
+    const std::size_t end = count * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(team);
+    for (std::int64_t step_index = 0; step_index < n; ++step_index) {
+      // First half kick and drift: v += ½dt F/m, ω += ½dt τ/I, x += dt v.
+      double max_sq = 0.0;
+      for (std::size_t i = begin; i < end; ++i) {
+        const double a = half_dt * s.inv_mass[i];
+        s.vx[i] += a * s.fx[i];
+        s.vy[i] += a * s.fy[i];
+        s.vz[i] += a * s.fz[i];
+        const double b = half_dt * s.inv_inertia[i];
+        s.wx[i] += b * s.tx[i];
+        s.wy[i] += b * s.ty[i];
+        s.wz[i] += b * s.tz[i];
+        s.x[i] += dt * s.vx[i];
+        s.y[i] += dt * s.vy[i];
+        s.z[i] += dt * s.vz[i];
+        // End-of-step prediction for the dashpots: v* = v(t+dt/2) + (dt/2) F(t)/m.
+        s.px[i] = s.vx[i] + a * s.fx[i];
+        s.py[i] = s.vy[i] + a * s.fy[i];
+        s.pz[i] = s.vz[i] + a * s.fz[i];
+        s.qx[i] = s.wx[i] + b * s.tx[i];
+        s.qy[i] = s.wy[i] + b * s.ty[i];
+        s.qz[i] = s.wz[i] + b * s.tz[i];
+        const double ex = s.x[i] - list_.x0[i], ey = s.y[i] - list_.y0[i], ez = s.z[i] - list_.z0[i];
+        max_sq = std::max(max_sq, ex * ex + ey * ey + ez * ez);
+      }
+      max_displacement_sq_[static_cast<std::size_t>(t)] = max_sq;
+#pragma omp barrier
+      bool rebuild_now = false;
+      for (int u = 0; u < team; ++u) rebuild_now = rebuild_now || max_displacement_sq_[static_cast<std::size_t>(u)] > limit_sq;
+      if (rebuild_now) {
+#pragma omp single
+        rebuild();
+      }
+      // Contact forces into this thread's buffer (one thread: the particle arrays themselves).
+      // A buffer is zeroed only after the barrier above, so every thread has finished reading
+      // it in the previous step's reduction.
+      double* b = team == 1 ? nullptr : buffers_[static_cast<std::size_t>(t)].data();
+      double* fx = team == 1 ? s.fx.data() : b;
+      double* fy = team == 1 ? s.fy.data() : b + count;
+      double* fz = team == 1 ? s.fz.data() : b + 2 * count;
+      double* tx = team == 1 ? s.tx.data() : b + 3 * count;
+      double* ty = team == 1 ? s.ty.data() : b + 4 * count;
+      double* tz = team == 1 ? s.tz.data() : b + 5 * count;
+      std::fill(fx, fx + count, 0.0), std::fill(fy, fy + count, 0.0), std::fill(fz, fz + count, 0.0);
+      std::fill(tx, tx + count, 0.0), std::fill(ty, ty + count, 0.0), std::fill(tz, tz + count, 0.0);
+      if (friction) {
+        if (wall_friction) forces<true, true>(t, fx, fy, fz, tx, ty, tz);
+        else forces<true, false>(t, fx, fy, fz, tx, ty, tz);
+      } else {
+        if (wall_friction) forces<false, true>(t, fx, fy, fz, tx, ty, tz);
+        else forces<false, false>(t, fx, fy, fz, tx, ty, tz);
+      }
+      if (team > 1) {
+#pragma omp barrier
+      }
+      // Sum the buffers in thread order, add gravity, second half kick.
+      for (std::size_t i = begin; i < end; ++i) {
+        double sfx, sfy, sfz, stx, sty, stz;
+        if (team == 1) {
+          sfx = s.fx[i], sfy = s.fy[i], sfz = s.fz[i], stx = s.tx[i], sty = s.ty[i], stz = s.tz[i];
+        } else {
+          sfx = sfy = sfz = stx = sty = stz = 0.0;
+          for (int u = 0; u < team; ++u) {
+            const double* bu = buffers_[static_cast<std::size_t>(u)].data();
+            sfx += bu[i], sfy += bu[count + i], sfz += bu[2 * count + i];
+            stx += bu[3 * count + i], sty += bu[4 * count + i], stz += bu[5 * count + i];
+          }
+        }
+        const double m = s.mass[i];
+        sfx += m * gx, sfy += m * gy, sfz += m * gz;
+        s.fx[i] = sfx, s.fy[i] = sfy, s.fz[i] = sfz, s.tx[i] = stx, s.ty[i] = sty, s.tz[i] = stz;
+        const double a = half_dt * s.inv_mass[i];
+        s.vx[i] += a * sfx;
+        s.vy[i] += a * sfy;
+        s.vz[i] += a * sfz;
+        const double bi = half_dt * s.inv_inertia[i];
+        s.wx[i] += bi * stx;
+        s.wy[i] += bi * sty;
+        s.wz[i] += bi * stz;
+      }
+    }
+  }
+  time_ += static_cast<double>(n) * dt;
+  steps_ += n;
+}
+
+void Simulation::advance(double duration, const std::string& stage, const ProgressCallback& progress,
+                         double progress_interval, double sample_interval,
+                         const std::function<void(const Simulation&)>& sample) {
+  using Clock = std::chrono::steady_clock;
+  const double dt = model_.dt;
+  const std::int64_t total = static_cast<std::int64_t>(std::llround(duration / dt));
+  const std::int64_t first_step = steps_;
+  const std::int64_t last_step = steps_ + total;
+  const double end_time = time_ + static_cast<double>(total) * dt;
+  const std::int64_t sample_every =
+      sample_interval > 0.0 ? std::max<std::int64_t>(1, std::llround(sample_interval / dt)) : 0;
+  const auto start = Clock::now();
+  auto last_report = start;
+  auto report = [&] {
+    if (!progress) return;
+    Progress p;
+    p.stage = stage;
+    p.time = time_;
+    p.end_time = end_time;
+    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+    const double done = static_cast<double>(steps_ - first_step);
+    p.particle_steps_per_second = wall > 0.0 ? done * static_cast<double>(state_.size()) / wall : 0.0;
+    p.eta_seconds = done > 0.0 ? wall * static_cast<double>(last_step - steps_) / done : 0.0;
+    p.kinetic_energy = kinetic_energy();
+    p.flow_rate = flow_rate();
+    progress(p);
+  };
+  // Batches end at samples and at least every ~0.05 wall seconds' worth of steps for progress.
+  std::int64_t batch = 200;
+  while (steps_ < last_step) {
+    std::int64_t n = std::min(batch, last_step - steps_);
+    if (sample_every > 0) n = std::min(n, sample_every - steps_ % sample_every);
+    const auto batch_start = Clock::now();
+    run_steps(n);
+    const double batch_wall = std::chrono::duration<double>(Clock::now() - batch_start).count();
+    if (batch_wall < 0.02) batch = std::min<std::int64_t>(batch * 2, 100000);
+    if (batch_wall > 0.1 && batch > 1) batch /= 2;
+    if (sample_every > 0 && steps_ % sample_every == 0 && sample) sample(*this);
+    if (progress && std::chrono::duration<double>(Clock::now() - last_report).count() >= progress_interval) {
+      report();
+      last_report = Clock::now();
+    }
+  }
+  report();
+}
+
+double Simulation::kinetic_energy() const {
+  const Energy e = energy();
+  return e.translational + e.rotational;
+}
+
+Energy Simulation::energy() const {
+  Energy e;
+  const ParticleState& s = state_;
+  const auto& g = model_.gravity;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double m = s.mass[i];
+    e.translational += 0.5 * m * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i]);
+    e.rotational += 0.5 / s.inv_inertia[i] * (s.wx[i] * s.wx[i] + s.wy[i] * s.wy[i] + s.wz[i] * s.wz[i]);
+    e.gravitational -= m * (g[0] * s.x[i] + g[1] * s.y[i] + g[2] * s.z[i]);
+  }
+  // Springs of the touching contacts: ½ kn δ² + ½ kt |Δs|² (kt part only with friction).
+  const double Lx = model_.length, half_width = 0.5 * model_.width;
+  const ContactLaw& law = model_.particle_law;
+  const ContactLaw& wall = model_.wall_law;
+  auto spring = [](const ContactLaw& l, double delta, const double* shear, bool friction) {
+    double u = 0.5 * l.kn * delta * delta;
+    if (friction && shear) u += 0.5 * l.kt * (shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+    return u;
+  };
+  if (list_.pair_offset.size() != s.size() + 1) return e;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (std::int32_t a = list_.pair_offset[i]; a < list_.pair_offset[i + 1]; ++a) {
+      const PairEntry& p = list_.pairs[static_cast<std::size_t>(a)];
+      const std::size_t j = static_cast<std::size_t>(p.j);
+      const double dx = s.x[i] - s.x[j] - p.image * Lx, dy = s.y[i] - s.y[j], dz = s.z[i] - s.z[j];
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz), delta = s.radius[i] + s.radius[j] - r;
+      if (delta > 0.0) e.elastic += spring(law, delta, p.shear, law.mu > 0.0);
+    }
+    for (std::int32_t a = list_.base_offset[i]; a < list_.base_offset[i + 1]; ++a) {
+      const BaseEntry& p = list_.base_pairs[static_cast<std::size_t>(a)];
+      const std::size_t k = static_cast<std::size_t>(p.k);
+      const double dx = s.x[i] - base_.x[k] - p.image * Lx, dy = s.y[i] - base_.y[k], dz = s.z[i] - base_.z[k];
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz), delta = s.radius[i] + base_.radius - r;
+      if (delta > 0.0) e.elastic += spring(law, delta, p.shear, law.mu > 0.0);
+    }
+    const double lo = s.radius[i] - (s.z[i] + half_width), hi = s.radius[i] - (half_width - s.z[i]);
+    const bool wf = wall.mu > 0.0;
+    if (lo > 0.0) e.elastic += spring(wall, lo, wf ? &s.wall_lo_shear[3 * i] : nullptr, wf);
+    if (hi > 0.0) e.elastic += spring(wall, hi, wf ? &s.wall_hi_shear[3 * i] : nullptr, wf);
+  }
+  return e;
+}
+
+double Simulation::flow_rate() const {
+  double momentum = 0.0;
+  for (std::size_t i = 0; i < state_.size(); ++i) momentum += state_.mass[i] * state_.vx[i];
+  return momentum / model_.length;
+}
+
+}  // namespace granflow::dem

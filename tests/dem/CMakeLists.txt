@@ -1,0 +1,1 @@
+granflow_test(dem_collision_test SOURCES collision_test.cpp LIBS granflow_dem)
