@@ -1,8 +1,17 @@
 # granflow_dem: the DEM engine of the channel and its measurements. Depends on io only.
 add_library(granflow_dem
+  src/bumpy_base.cpp
+  src/checkpoint.cpp
   src/coarse_grain.cpp
+  src/contacts.cpp
+  src/neighbour_list.cpp
+  src/particle_insertion.cpp
+  src/particle_state.cpp
   src/q6.cpp
+  src/settling.cpp
+  src/simulation.cpp
+  src/snapshot.cpp
   src/sphere_bin_volume.cpp
   src/steady_state.cpp)
 target_include_directories(granflow_dem PUBLIC include)
-target_link_libraries(granflow_dem PUBLIC granflow_io)
+target_link_libraries(granflow_dem PUBLIC granflow_io OpenMP::OpenMP_CXX)

@@ -16,6 +16,6 @@ endfunction()
 
 add_subdirectory(io)
 add_subdirectory(fitting)
-add_subdirectory(cli)
 add_subdirectory(dem)
+add_subdirectory(cli)
 add_subdirectory(continuum)
