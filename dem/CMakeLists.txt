@@ -7,8 +7,10 @@ add_library(granflow_dem
   src/neighbour_list.cpp
   src/particle_insertion.cpp
   src/particle_state.cpp
+  src/profile_run.cpp
   src/q6.cpp
   src/settling.cpp
+  src/simulation_frame.cpp
   src/simulation.cpp
   src/snapshot.cpp
   src/sphere_bin_volume.cpp

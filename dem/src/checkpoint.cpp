@@ -104,6 +104,7 @@ void write_checkpoint(const std::string& path, const Simulation& sim, const Chec
     for (const auto& [key, value] : extras.labels) out.attribute("/run/labels", key, value);
     if (extras.scene) io::write_scene_group(out, *extras.scene);
     if (extras.provenance) io::write_provenance_group(out, *extras.provenance);
+    if (extras.write_more) extras.write_more(out);
     out.close();
   });
 }

@@ -267,7 +267,7 @@ SetFields CrossSectionAccumulator::finish() const {
           double tt = txx * txx + tyy * tyy + tzz * tzz + 2.0 * (sxy * sxy + sxz * sxz + syz * syz);
           P(i, k) = p;
           tau_abs(i, k) = std::sqrt(0.5 * tt);
-          shear_stress(i, k) = -sxy;  // τ_xy, positive for downslope shear
+          shear_stress(i, k) = sxy;  // σxy: carried across a y-plane, positive for downslope flow
           if (p > 0.0) {
             mu(i, k) = tau_abs(i, k) / p;
             I(i, k) = std::abs(shear_rate(i, k)) * options_.diameter / std::sqrt(p / io::kParticleDensity);
@@ -318,6 +318,58 @@ SetFields CrossSectionAccumulator::finish() const {
     it = (options_.fields.count(it->first) || diagnostic) ? std::next(it) : f.erase(it);
   }
   return out;
+}
+
+// The accumulator's sums as flat arrays by name (vectors of structs flattened row by row).
+template <class Self, class Visit>
+void CrossSectionAccumulator::for_each_sum(Self& a, Visit&& visit) {
+  // Vec3, std::array<double, 6> and std::complex<double> are arrays of doubles in memory.
+  using Double = std::conditional_t<std::is_const_v<Self>, const double, double>;
+  auto flat = [](auto& v) { return reinterpret_cast<Double*>(v.data()); };
+  visit("volume", a.volume_.data(), a.volume_.size(), 1);
+  visit("mass", a.mass_.data(), a.mass_.size(), 1);
+  visit("momentum", flat(a.momentum_), a.momentum_.size(), 3);
+  visit("second_moment", flat(a.second_moment_), a.second_moment_.size(), 6);
+  visit("contact", flat(a.contact_), a.contact_.size(), 6);
+  visit("psi_sum", flat(a.psi_sum_), a.psi_sum_.size(), 2);
+  visit("psi_abs_sum", a.psi_abs_sum_.data(), a.psi_abs_sum_.size(), 1);
+  visit("psi_abs2_sum", a.psi_abs2_sum_.data(), a.psi_abs2_sum_.size(), 1);
+  visit("psi_random_variance", a.psi_random_variance_.data(), a.psi_random_variance_.size(), 1);
+  visit("psi_samples", a.psi_samples_.data(), a.psi_samples_.size(), 1);
+  visit("with_neighbours", a.with_neighbours_.data(), a.with_neighbours_.size(), 1);
+  visit("without_neighbours", a.without_neighbours_.data(), a.without_neighbours_.size(), 1);
+  visit("fine_counts", a.fine_counts_.data(), a.fine_counts_.size(), 1);
+}
+
+void CrossSectionAccumulator::save(io::Hdf5Writer& out, const std::string& group) const {
+  out.attribute(group, "samples", static_cast<std::int64_t>(samples_));
+  for_each_sum(*this, [&](const char* name, const double* data, std::size_t rows, std::size_t cols) {
+    out.write(group + "/" + name, std::vector<double>(data, data + rows * cols), cols);
+  });
+}
+
+void CrossSectionAccumulator::load(const io::Hdf5Reader& in, const std::string& group) {
+  reset();
+  samples_ = static_cast<std::size_t>(in.read_integer(group, "samples"));
+  for_each_sum(*this, [&](const char* name, double* data, std::size_t rows, std::size_t cols) {
+    std::vector<double> values = in.read_doubles(group + "/" + name);
+    if (values.size() != rows * cols)
+      throw Error(in.path() + ": " + group + "/" + name + " does not match the bin grid of the run");
+    std::copy(values.begin(), values.end(), data);
+  });
+}
+
+void save_set(io::Hdf5Writer& out, const std::string& group, const SetFields& set) {
+  for (const auto& [name, map] : set.maps) out.write(group + "/" + name, map);
+  out.write(group + "/fine/number_density", set.fine_number_density);
+}
+
+SetFields load_set(const io::Hdf5Reader& in, const std::string& group) {
+  SetFields set;
+  for (const std::string& name : in.members(group))
+    if (name != "fine") set.maps[name] = in.read_map(group + "/" + name);
+  set.fine_number_density = in.read_map(group + "/fine/number_density");
+  return set;
 }
 
 io::Profiles combine_sets(const BinGrid& grid, const std::vector<SetFields>& sets) {

@@ -5,11 +5,13 @@
 // history and its reference positions, time, step count and the random-number state — so that
 // a restarted run continues exactly as the uninterrupted one (bit-identical with one thread;
 // with several threads, for the same thread count). Written atomically.
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
 
 #include "granflow/dem/simulation.hpp"
+#include "granflow/io/hdf5_file.hpp"
 #include "granflow/io/provenance.hpp"
 #include "granflow/io/scene.hpp"
 
@@ -25,6 +27,9 @@ struct CheckpointExtras {
   const io::Scene* scene = nullptr;            // written as /scene when given
   const io::Provenance* provenance = nullptr;  // written as /provenance when given
   RunLabels labels;                            // attributes of /run/labels
+  // Writes more groups into the same file (e.g. a measurement in progress), so that the state
+  // and what was measured of it are saved together, atomically.
+  std::function<void(io::Hdf5Writer&)> write_more;
 };
 
 void write_checkpoint(const std::string& path, const Simulation& sim, const CheckpointExtras& extras = {});

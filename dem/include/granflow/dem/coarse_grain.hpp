@@ -8,7 +8,8 @@
 //   v̄      = Σ w_i m_i v_i / Σ w_i m_i,  w_i = V_i∩bin / V_i         (mass-weighted)
 //   σ      = −(1/(S V_bin)) [Σ w_i m_i v′_i ⊗ v′_i + Σ_c ℓ_c f_c ⊗ r_c]  (tension positive)
 //            with v′ = v − v̄ and ℓ_c the fraction of contact c's branch segment inside the bin
-//   u      = √(⟨|v′|²⟩/3),  P = −tr σ/3,  τ = −σ − Pδ,  |τ| = √(½ τ:τ),  μ = |τ|/P
+//   u      = √(⟨|v′|²⟩/3),  P = −tr σ/3,  τ = −σ − Pδ,  |τ| = √(½ τ:τ),  μ = |τ|/P,
+//            shear_stress = σxy (= ρp g sin β ∫_y^H φ dy′ with frictionless walls: positive)
 //   γ̇      = ∂v̄x/∂y (central differences; forward as in the paper on request),  I = γ̇ d/√(P/ρp)
 //   q6     = |⟨Ψ⟩|, q6_local = ⟨|Ψ|⟩ over samples, Ψ = the bin's mean ψ6 of particles with
 //            in-layer neighbours (see q6.hpp); n(y) from centroids in fine bins.
@@ -20,6 +21,7 @@
 
 #include "granflow/dem/measurement_frame.hpp"
 #include "granflow/dem/q6.hpp"
+#include "granflow/io/hdf5_file.hpp"
 #include "granflow/io/profiles_file.hpp"
 
 namespace granflow::dem {
@@ -66,12 +68,19 @@ class CrossSectionAccumulator {
   // The set's fields; the accumulator can then be reset for the next set.
   SetFields finish() const;
   void reset();
+  // The running sums, for checkpoints: a restored accumulator continues the set exactly.
+  void save(io::Hdf5Writer& out, const std::string& group) const;
+  void load(const io::Hdf5Reader& in, const std::string& group);
 
  private:
   std::size_t index(std::size_t i, std::size_t k) const { return i * grid_.nz + k; }
   void add_particles(const MeasurementFrame& frame);
   void add_contacts(const MeasurementFrame& frame);
   void add_order(const MeasurementFrame& frame);
+
+  // Calls visit(name, data, rows, columns) for every running sum (save and load).
+  template <class Self, class Visit>
+  static void for_each_sum(Self& a, Visit&& visit);
 
   BinGrid grid_;
   CoarseGrainOptions options_;
@@ -86,6 +95,10 @@ class CrossSectionAccumulator {
   std::vector<double> psi_samples_, with_neighbours_, without_neighbours_;
   std::vector<double> fine_counts_;
 };
+
+// A finished set's fields in a checkpoint group, and back.
+void save_set(io::Hdf5Writer& out, const std::string& group, const SetFields& set);
+SetFields load_set(const io::Hdf5Reader& in, const std::string& group);
 
 // Mean and standard deviation (over sets, n − 1) of every field into a profiles struct; the grid,
 // the fine bins and the fields are set, the scene, provenance and measurement notes are left to

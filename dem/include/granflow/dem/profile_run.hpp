@@ -1,0 +1,37 @@
+#pragma once
+// A profile run: the DEM measurement of a scene from start to profiles (granflow dem).
+//   1. build the channel (bumpy base, N particles) and settle it untilted;
+//   2. tilt to β and run at least settle_time, then until the steady-state test of
+//      steady_state.hpp passes or max_steady_wait more has passed (then the file says
+//      steady_state = "not reached": the averages are of a transient);
+//   3. fix the bins (up to the flow's top) and the q6 cut-off (scene value, or the first minimum
+//      of the in-layer g(r) of the first measured state), then average `sets` consecutive
+//      windows of set_time, sampling every sample_interval;
+//   4. mean and standard deviation over the sets → io::Profiles.
+// Checkpoints (the whole simulation plus the measurement in progress) are written every
+// checkpoint_interval wall seconds and at every stage end; a resumed run continues exactly.
+#include <functional>
+#include <string>
+
+#include "granflow/dem/simulation.hpp"
+#include "granflow/dem/steady_state.hpp"
+#include "granflow/io/profiles_file.hpp"
+#include "granflow/io/scene.hpp"
+
+namespace granflow::dem {
+
+struct ProfileRunOptions {
+  int threads = 1;
+  std::string checkpoint_path;           // "" = no checkpoints
+  double checkpoint_interval = 600.0;    // wall seconds
+  bool resume = false;                   // continue from checkpoint_path
+  ProgressCallback progress;
+  double progress_interval = 1.0;        // wall seconds
+  SteadyStateCriterion steady;
+  double observation_interval = 0.5;     // simulated time between steady-state observations
+  io::Provenance provenance;             // version and command line of the run
+};
+
+io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& options);
+
+}  // namespace granflow::dem

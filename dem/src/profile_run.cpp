@@ -1,0 +1,243 @@
+#include "granflow/dem/profile_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <set>
+
+#include "granflow/dem/checkpoint.hpp"
+#include "granflow/dem/coarse_grain.hpp"
+#include "granflow/dem/q6.hpp"
+#include "granflow/dem/settling.hpp"
+#include "granflow/dem/simulation_frame.hpp"
+#include "granflow/io/error.hpp"
+
+namespace granflow::dem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Where a run is; stored in the checkpoint's labels so a resumed run picks up the same stage.
+struct RunState {
+  std::string stage = "settling";   // settling → transient → measuring → done
+  double tilt_time = 0.0;           // simulated time at the tilt
+  double steady_time = NAN;         // when the steady-state test passed (NaN: not reached)
+  std::size_t next_set = 0;         // sets finished
+  double set_start = 0.0;           // simulated time the current set began
+  double q6_cutoff = 0.0;
+  std::string q6_cutoff_source;
+  double bin_height = 0.0;
+  double measure_wall_seconds = 0.0;   // wall time inside the averaging windows
+  double measure_particle_steps = 0.0;
+
+  RunLabels labels() const {
+    auto num = [](double v) {
+      char b[40];
+      std::snprintf(b, sizeof b, "%.17g", v);
+      return std::string(b);
+    };
+    return {{"stage", stage},
+            {"tilt_time", num(tilt_time)},
+            {"steady_time", num(steady_time)},
+            {"next_set", std::to_string(next_set)},
+            {"set_start", num(set_start)},
+            {"q6_cutoff", num(q6_cutoff)},
+            {"q6_cutoff_source", q6_cutoff_source},
+            {"bin_height", num(bin_height)},
+            {"measure_wall_seconds", num(measure_wall_seconds)},
+            {"measure_particle_steps", num(measure_particle_steps)}};
+  }
+  static RunState from(const RunLabels& l, const std::string& path) {
+    auto get = [&](const char* key) {
+      auto it = l.find(key);
+      if (it == l.end()) throw Error(path + ": checkpoint has no run label '" + key + "' (not a granflow dem run?)");
+      return it->second;
+    };
+    RunState s;
+    s.stage = get("stage");
+    s.tilt_time = std::stod(get("tilt_time"));
+    s.steady_time = std::stod(get("steady_time"));
+    s.next_set = std::stoul(get("next_set"));
+    s.set_start = std::stod(get("set_start"));
+    s.q6_cutoff = std::stod(get("q6_cutoff"));
+    s.q6_cutoff_source = get("q6_cutoff_source");
+    s.bin_height = std::stod(get("bin_height"));
+    s.measure_wall_seconds = std::stod(get("measure_wall_seconds"));
+    s.measure_particle_steps = std::stod(get("measure_particle_steps"));
+    return s;
+  }
+};
+
+// Mass-averaged downslope velocity Σ m vx / Σ m and kinetic energy per particle.
+FlowObservation observe(const Simulation& sim) {
+  const ParticleState& s = sim.particles();
+  double m = 0.0, p = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) m += s.mass[i], p += s.mass[i] * s.vx[i];
+  return {sim.time(), sim.kinetic_energy() / double(s.size()), p / m};
+}
+
+// Top of the flowing material: the highest particle surface.
+double flow_top(const Simulation& sim) {
+  const ParticleState& s = sim.particles();
+  double top = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.y[i] + s.radius[i]);
+  return top;
+}
+
+CoarseGrainOptions coarse_grain_options(const io::Scene& scene, const RunState& state) {
+  CoarseGrainOptions o;
+  o.fields.insert(scene.measure.fields.begin(), scene.measure.fields.end());
+  o.q6_rule = {state.q6_cutoff, scene.measure.q6_layer_height};
+  o.forward_shear_rate = scene.measure.shear_rate_scheme == "forward";
+  o.diameter = scene.particles.diameter;
+  return o;
+}
+
+}  // namespace
+
+io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& options) {
+  const auto wall_start = Clock::now();
+  RunState state;
+  std::optional<Simulation> sim;
+  std::vector<SetFields> sets;
+  std::optional<CrossSectionAccumulator> accumulator;
+  std::optional<BinGrid> grid;
+  auto make_measurement = [&] {
+    grid = BinGrid::make(scene.channel.length, scene.channel.width, state.bin_height, scene.measure.bin_dy,
+                         scene.measure.bin_dz, scene.measure.fine_dy);
+    accumulator.emplace(*grid, coarse_grain_options(scene, state));
+  };
+
+  if (options.resume) {
+    if (options.checkpoint_path.empty()) throw Error("dem: --resume needs a checkpoint path");
+    LoadedCheckpoint loaded = read_checkpoint(options.checkpoint_path, options.threads);
+    sim.emplace(std::move(loaded.simulation));
+    state = RunState::from(loaded.labels, options.checkpoint_path);
+    if (state.stage == "measuring") {
+      make_measurement();
+      io::Hdf5Reader in(options.checkpoint_path, kCheckpointFormat, kCheckpointVersion);
+      accumulator->load(in, "/measurement/current");
+      for (std::size_t k = 0; k < state.next_set; ++k) sets.push_back(load_set(in, "/measurement/set" + std::to_string(k)));
+    }
+  } else {
+    sim.emplace(Simulation::channel(scene, options.threads));
+  }
+
+  auto last_checkpoint = Clock::now();
+  auto checkpoint = [&](bool now) {
+    if (options.checkpoint_path.empty()) return;
+    if (!now && seconds_since(last_checkpoint) < options.checkpoint_interval) return;
+    CheckpointExtras extras;
+    extras.scene = &scene;
+    extras.provenance = &options.provenance;
+    extras.labels = state.labels();
+    if (state.stage == "measuring") {
+      extras.write_more = [&](io::Hdf5Writer& out) {
+        accumulator->save(out, "/measurement/current");
+        for (std::size_t k = 0; k < sets.size(); ++k) save_set(out, "/measurement/set" + std::to_string(k), sets[k]);
+      };
+    }
+    write_checkpoint(options.checkpoint_path, *sim, extras);
+    last_checkpoint = Clock::now();
+  };
+  // Advances by duration in chunks (so checkpoints happen between chunks), with the given sampler.
+  auto advance = [&](double duration, const std::string& stage, double sample_interval,
+                     const std::function<void(const Simulation&)>& sample) {
+    const double chunk = std::max(10.0 * sample_interval, 1.0);
+    const double end = sim->time() + duration;
+    while (sim->time() < end - 0.5 * sim->model().dt) {
+      sim->advance(std::min(chunk, end - sim->time()), stage, options.progress, options.progress_interval,
+                   sample_interval, sample);
+      checkpoint(false);
+    }
+  };
+
+  if (state.stage == "settling") {
+    settle_untilted(*sim, SettleOptions{}, options.progress);
+    sim->set_gravity(gravity_at_inclination(io::inclination_rad(scene.channel)));
+    state.stage = "transient";
+    state.tilt_time = sim->time();
+    checkpoint(true);
+  }
+
+  if (state.stage == "transient") {
+    // The steady-state test watches the last window; a resumed run re-fills it first.
+    SteadyStateDetector detector(options.steady);
+    bool steady = false;
+    auto watch = [&](const Simulation& s) {
+      detector.add(observe(s));
+      steady = detector.steady();
+    };
+    const double earliest = state.tilt_time + scene.run.settle_time;
+    const double latest = earliest + scene.run.max_steady_wait;
+    const double half_step = 0.5 * sim->model().dt;
+    if (sim->time() < earliest - half_step) advance(earliest - sim->time(), "transient", options.observation_interval, watch);
+    while (!steady && sim->time() < latest - half_step)
+      advance(std::min(options.steady.window, latest - sim->time()), "transient", options.observation_interval, watch);
+    state.steady_time = steady ? sim->time() : NAN;
+    // Bins and the q6 cut-off are fixed on the state that starts the measurement.
+    state.bin_height = flow_top(*sim) + scene.measure.bin_dy;
+    if (scene.measure.q6_cutoff > 0.0) {
+      state.q6_cutoff = scene.measure.q6_cutoff;
+      state.q6_cutoff_source = "scene";
+    } else {
+      MeasurementFrame frame;
+      fill_frame(*sim, false, frame);
+      state.q6_cutoff = first_minimum(in_layer_pair_distribution(frame, scene.measure.q6_layer_height));
+      state.q6_cutoff_source = "first minimum of the in-layer g(r)";
+    }
+    state.stage = "measuring";
+    state.set_start = sim->time();
+    make_measurement();
+    checkpoint(true);
+  }
+
+  if (state.stage == "measuring") {
+    MeasurementFrame frame;
+    // Contacts are listed only when a stress field is asked for.
+    const bool contacts = scene.measure.fields.empty() ||
+                          FieldNeeds::for_fields({scene.measure.fields.begin(), scene.measure.fields.end()}).stress;
+    auto sample = [&](const Simulation& s) {
+      fill_frame(s, contacts, frame);
+      accumulator->add_sample(frame);
+    };
+    while (state.next_set < std::size_t(scene.run.sets)) {
+      const double remaining = state.set_start + scene.run.set_time - sim->time();
+      const auto t0 = Clock::now();
+      const std::int64_t steps0 = sim->step_count();
+      if (remaining > 0.5 * sim->model().dt) advance(remaining, "measuring set " + std::to_string(state.next_set + 1), scene.run.sample_interval, sample);
+      state.measure_wall_seconds += seconds_since(t0);
+      state.measure_particle_steps += double(sim->step_count() - steps0) * double(sim->particles().size());
+      sets.push_back(accumulator->finish());
+      accumulator->reset();
+      ++state.next_set;
+      state.set_start = sim->time();
+      checkpoint(true);
+    }
+    state.stage = "done";
+  }
+
+  io::Profiles p = combine_sets(*grid, sets);
+  p.scene = scene;
+  p.provenance = options.provenance;
+  p.provenance.threads = sim->threads();
+  p.provenance.wall_time_seconds = seconds_since(wall_start);
+  p.provenance.particle_steps_per_second =
+      state.measure_wall_seconds > 0 ? state.measure_particle_steps / state.measure_wall_seconds : 0.0;
+  const bool reached = std::isfinite(state.steady_time);
+  p.measurement_notes["steady_state"] = reached ? "reached" : "not reached";
+  p.measurement["steady_state_time"] = reached ? state.steady_time - state.tilt_time : -1.0;
+  p.measurement["tilt_time"] = state.tilt_time;
+  p.measurement["measurement_start"] = state.set_start - double(scene.run.sets) * scene.run.set_time;
+  p.measurement["set_time"] = scene.run.set_time;
+  p.measurement["sample_interval"] = scene.run.sample_interval;
+  p.measurement["q6_cutoff"] = state.q6_cutoff;
+  p.measurement_notes["q6_cutoff_source"] = state.q6_cutoff_source;
+  p.measurement["base_packing_fraction"] = sim->base().slice_packing_fraction;
+  return p;
+}
+
+}  // namespace granflow::dem

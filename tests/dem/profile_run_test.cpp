@@ -1,0 +1,116 @@
+// The profile run end to end on small channels: the paper's momentum-balance checks on the
+// measured stress, and exact resumption from a checkpoint.
+#include "granflow/dem/profile_run.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../io/test_files.hpp"
+#include "granflow/io/error.hpp"
+
+namespace granflow::dem {
+namespace {
+
+io::Scene small_scene(double beta_deg, long count, double set_time, long sets) {
+  return io::parse_scene("[channel]\nlength = 6\nwidth = 6\nwall_friction = 0.0\ninclination_deg = " +
+                         std::to_string(beta_deg) + "\n[particles]\ncount = " + std::to_string(count) +
+                         "\n[run]\nsettle_time = 5\nmax_steady_wait = 20\nsets = " + std::to_string(sets) +
+                         "\nset_time = " + std::to_string(set_time) + "\nsample_interval = 0.1\n",
+                         "small.toml");
+}
+
+// ∫_y^top φ dy′ on the bin centres' grid (midpoint rule over the bins above y).
+double load_above(const io::Profiles& p, std::size_t i, std::size_t k) {
+  const double dy = p.scene.measure.bin_dy;
+  double sum = 0.5 * p.field("phi")(i, k) * dy;
+  for (std::size_t j = i + 1; j < p.ny(); ++j) sum += p.field("phi")(j, k) * dy;
+  return sum;
+}
+
+// Width averages of a map row (over all z bins).
+double row_mean(const io::SectionMap& m, std::size_t i) { return m.row(Eigen::Index(i)).mean(); }
+
+TEST(ProfileRun, StaticBedCarriesItsWeight) {
+  // β = 0, frictionless walls: the width-averaged −σyy(y) = ρp g ∫_y^H φ dy′ (3 % in the bulk, as
+  // the issue asks). Single 1-d columns need not carry their own weight (arching between columns),
+  // only the whole width must, since frictionless walls carry none.
+  ProfileRunOptions options;
+  options.steady.window = 5.0;
+  io::Profiles p = run_profiles(small_scene(0.0, 400, 2.0, 2), options);
+  EXPECT_EQ(p.measurement_notes.at("steady_state"), "reached");
+  std::size_t top = 0;
+  while (top + 1 < p.ny() && row_mean(p.field("phi"), top + 1) > 0.3) ++top;
+  ASSERT_GT(top, 6u);
+  for (std::size_t i = 1; i + 2 < top; ++i) {
+    double load = 0.0;
+    for (std::size_t k = 0; k < p.nz(); ++k) load += load_above(p, i, k) / double(p.nz());
+    double weight = io::kParticleDensity * load;
+    EXPECT_NEAR(-row_mean(p.field("stress_yy"), i), weight, 0.03 * weight) << "y = " << p.y[Eigen::Index(i)];
+  }
+}
+
+TEST(ProfileRun, FlowingLayerBalancesGravityWithShearStress) {
+  // Frictionless walls: the x momentum balance ∂σxy/∂y + ρp φ g sin β = 0 with σxy(H) = 0 gives
+  // σxy(y) = ρp g sin β ∫_y^H φ dy′ in the bulk of a steady flow, σ tension-positive (the paper's
+  // momentum-balance check; the issue allows 10 %). DESIGN.md writes −σxy: with its own
+  // tension-positive σ (checked by −σyy = weight above) the sign is +.
+  io::Scene scene = small_scene(22.0, 400, 5.0, 2);
+  scene.run.settle_time = 20.0;
+  scene.run.max_steady_wait = 40.0;
+  ProfileRunOptions options;
+  options.steady.window = 10.0;
+  io::Profiles p = run_profiles(scene, options);
+  std::size_t top = 0;
+  while (top + 1 < p.ny() && row_mean(p.field("phi"), top + 1) > 0.3) ++top;
+  const double sin_beta = std::sin(io::inclination_rad(scene.channel));
+  for (std::size_t i = 1; i + 2 < top; ++i) {
+    double load = 0.0;
+    for (std::size_t k = 0; k < p.nz(); ++k) load += load_above(p, i, k) / double(p.nz());
+    double drive = io::kParticleDensity * sin_beta * load;
+    EXPECT_NEAR(row_mean(p.field("stress_xy"), i), drive, 0.1 * drive) << "y = " << p.y[Eigen::Index(i)];
+    EXPECT_EQ(p.field("shear_stress")(Eigen::Index(i), 0), p.field("stress_xy")(Eigen::Index(i), 0));
+  }
+  // Mirror symmetry of vx across the width, within the noise of the sets.
+  const io::SectionMap& vx = p.field("vx");
+  const io::SectionMap& sd = p.std.at("vx");
+  for (std::size_t i = 1; i + 1 < top; ++i)
+    for (std::size_t k = 0; k < p.nz() / 2; ++k) {
+      Eigen::Index a = Eigen::Index(k), b = Eigen::Index(p.nz() - 1 - k), r = Eigen::Index(i);
+      double noise = std::hypot(sd(r, a), sd(r, b)) + 0.02 * std::abs(vx(r, a));
+      EXPECT_NEAR(vx(r, a), vx(r, b), 4.0 * noise);
+    }
+}
+
+TEST(ProfileRun, AResumedRunEqualsTheUninterruptedOne) {
+  granflow::testing::ScratchFolder dir;
+  io::Scene scene = small_scene(22.0, 150, 1.0, 2);
+  scene.run.settle_time = 1.0;
+  scene.run.max_steady_wait = 2.0;
+  ProfileRunOptions options;
+  options.steady.window = 1.0;
+  io::Profiles whole = run_profiles(scene, options);
+
+  options.checkpoint_path = dir.file("run.ckpt.h5");
+  options.checkpoint_interval = 0.0;  // after every chunk
+  options.progress_interval = 0.0;
+  struct Crash {};
+  options.progress = [](const Progress& g) {
+    if (g.stage == "measuring set 2") throw Crash{};  // the process dies inside the second set
+  };
+  EXPECT_THROW(run_profiles(scene, options), Crash);
+  options.progress = {};
+  options.resume = true;
+  io::Profiles resumed = run_profiles(scene, options);
+  ASSERT_EQ(resumed.mean.size(), whole.mean.size());
+  for (const auto& [name, map] : whole.mean) {
+    const io::SectionMap& other = resumed.mean.at(name);
+    for (Eigen::Index i = 0; i < map.size(); ++i) {
+      double a = map.data()[i], b = other.data()[i];
+      EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << name << " " << a << " " << b;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace granflow::dem
