@@ -11,6 +11,14 @@ namespace {
 
 constexpr std::size_t kCompressAbove = 4096;  // elements; smaller datasets stay contiguous
 
+// Whether a path exists; H5Lexists fails on a missing intermediate group, so walk the prefixes.
+bool path_exists(const H5::H5File& file, const std::string& name) {
+  for (std::size_t pos = name.find('/', 1);; pos = name.find('/', pos + 1)) {
+    if (!file.nameExists(name.substr(0, pos))) return false;
+    if (pos == std::string::npos) return true;
+  }
+}
+
 // Creates every missing group on the way to name's parent ("/a/b/c" -> "/a", "/a/b").
 void ensure_parents(H5::H5File& file, const std::string& name) {
   for (std::size_t pos = name.find('/', 1); pos != std::string::npos; pos = name.find('/', pos + 1)) {
@@ -62,7 +70,7 @@ struct Hdf5Writer::Impl {
   template <class Writer>
   void attr(const std::string& object, const std::string& name, Writer&& write) {
     try {
-      if (object != "/" && !file.nameExists(object)) {
+      if (object != "/" && !path_exists(file, object)) {
         ensure_parents(file, object);
         file.createGroup(object);
       }
@@ -141,7 +149,7 @@ struct Hdf5Reader::Impl {
   }
 
   H5::DataSet open(const std::string& name) const {
-    if (!file.nameExists(name)) fail("missing dataset " + name);
+    if (!path_exists(file, name)) fail("missing dataset " + name);
     return file.openDataSet(name);
   }
 
@@ -155,7 +163,7 @@ struct Hdf5Reader::Impl {
   }
 
   H5::Attribute open_attr(const std::string& object, const std::string& name) {
-    if (object != "/" && !file.nameExists(object)) fail("missing " + object);
+    if (object != "/" && !path_exists(file, object)) fail("missing " + object);
     return with_object(file, object, [&](H5::H5Object& target) {
       if (!target.attrExists(name)) fail("missing attribute " + name + " of " + object);
       return target.openAttribute(name);
@@ -189,14 +197,7 @@ Hdf5Reader::~Hdf5Reader() = default;
 const std::string& Hdf5Reader::path() const { return impl_->path; }
 
 bool Hdf5Reader::has(const std::string& name) const {
-  return impl_->guard(name, [&] {
-    // nameExists fails on a missing intermediate group; walk the path.
-    for (std::size_t pos = name.find('/', 1);; pos = name.find('/', pos + 1)) {
-      std::string prefix = name.substr(0, pos);
-      if (!impl_->file.nameExists(prefix)) return false;
-      if (pos == std::string::npos) return true;
-    }
-  });
+  return impl_->guard(name, [&] { return path_exists(impl_->file, name); });
 }
 
 std::vector<std::string> Hdf5Reader::members(const std::string& group) const {

@@ -224,3 +224,24 @@ TEST(FieldFile, MissingMapIsRefused) {
 
 }  // namespace
 }  // namespace granflow::io
+
+namespace granflow::io {
+namespace {
+
+TEST(Hdf5File, AttributesAndDatasetsOnNestedNewGroups) {
+  granflow::testing::ScratchFolder dir;
+  {
+    Hdf5Writer out(dir.file("n.h5"), "test", 1);
+    out.attribute("/a/b/c", "count", std::int64_t{3});
+    out.write("/x/y/z", std::vector<double>{1.0, 2.0, 3.0, 4.0}, 2);
+    out.close();
+  }
+  Hdf5Reader in(dir.file("n.h5"), "test", 1);
+  EXPECT_EQ(in.read_integer("/a/b/c", "count"), 3);
+  EXPECT_EQ(in.shape("/x/y/z"), (std::vector<std::size_t>{2, 2}));
+  EXPECT_FALSE(in.has("/nothing/here"));
+  EXPECT_FALSE(in.has_attribute("/nothing/here", "count"));
+}
+
+}  // namespace
+}  // namespace granflow::io
