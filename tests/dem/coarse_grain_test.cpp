@@ -78,8 +78,9 @@ TEST(CoarseGrain, UniformlyMovingBlockHasNoStreamingStress) {
       EXPECT_NEAR(s.maps.at("vz")(i, k), 0.25, 1e-12);
       for (const char* c : {"stress_xx", "stress_xy", "stress_yy", "stress_zz"})
         EXPECT_NEAR(s.maps.at(c)(i, k), 0.0, 1e-10) << c;
-      // u = √(⟨|v|²⟩ − |v̄|²)/√3 cancels to round-off under the root: √ε |v| ≈ 5e-8 here.
-      EXPECT_LT(s.maps.at("u_rms")(i, k), 1.5e-8 * 3.1);
+      // u = √((Σ w m |v|² − M |v̄|²)/(3M)) cancels to round-off under the root: with up to ~16
+      // partial spheres per bin the sums carry ~16 ε |v|², so u ≲ √(16 ε/3) |v| ≈ 1.1e-7 here.
+      EXPECT_LT(s.maps.at("u_rms")(i, k), std::sqrt(16.0 * 2.22e-16 / 3.0) * 3.1);
     }
   }
 }
