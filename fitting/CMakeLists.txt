@@ -1,5 +1,12 @@
-# granflow_fitting: the rheology laws, rheology files and the Ceres fits.
+# granflow_fitting: the rheology laws, rheology files, fit data and the Ceres fits.
 add_library(granflow_fitting
-  src/rheology_file.cpp)
+  src/bin_selection.cpp
+  src/csv_data.cpp
+  src/fit_data.cpp
+  src/initial_guess.cpp
+  src/model_check.cpp
+  src/profile_data.cpp
+  src/rheology_file.cpp
+  src/rheology_fit.cpp)
 target_include_directories(granflow_fitting PUBLIC include)
-target_link_libraries(granflow_fitting PUBLIC granflow_io PRIVATE nlohmann_json::nlohmann_json Ceres::ceres)
+target_link_libraries(granflow_fitting PUBLIC granflow_io Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Ceres::ceres)

@@ -51,6 +51,21 @@ void read_state(const json& root, const char* state, const std::string& source, 
   }
   if (s.contains("n_points")) summary.n_points = s["n_points"].get<long>();
   if (s.contains("rms")) summary.rms = s["rms"].get<double>();
+  if (s.contains("rms_mu")) summary.rms_mu = s["rms_mu"].get<double>();
+  if (s.contains("rms_phi")) summary.rms_phi = s["rms_phi"].get<double>();
+  if (s.contains("correlation")) {
+    const json& c = s["correlation"];
+    summary.correlation_parameters = c.at("parameters").get<std::vector<std::string>>();
+    for (const json& row : c.at("matrix")) {
+      std::vector<double> values;
+      for (const json& v : row) values.push_back(v.is_null() ? std::nan("") : v.get<double>());
+      if (values.size() != summary.correlation_parameters.size())
+        throw Error(source + ": " + state + ".correlation.matrix rows must have one entry per parameter");
+      summary.correlation.push_back(values);
+    }
+  }
+  if (s.contains("at_bound")) summary.at_bound = s["at_bound"].get<std::vector<std::string>>();
+  if (s.contains("shared")) summary.shared = s["shared"].get<std::vector<std::string>>();
 }
 
 json write_state(const RheologyParameters& p, const StateFitSummary& summary) {
@@ -59,6 +74,19 @@ json write_state(const RheologyParameters& p, const StateFitSummary& summary) {
   if (!summary.standard_error.empty()) s["stderr"] = summary.standard_error;
   if (summary.n_points) s["n_points"] = *summary.n_points;
   if (summary.rms) s["rms"] = *summary.rms;
+  if (summary.rms_mu) s["rms_mu"] = *summary.rms_mu;
+  if (summary.rms_phi) s["rms_phi"] = *summary.rms_phi;
+  if (!summary.correlation_parameters.empty()) {
+    json matrix = json::array();
+    for (const std::vector<double>& row : summary.correlation) {
+      json r = json::array();
+      for (double v : row) r.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+      matrix.push_back(r);
+    }
+    s["correlation"] = {{"parameters", summary.correlation_parameters}, {"matrix", matrix}};
+  }
+  if (!summary.at_bound.empty()) s["at_bound"] = summary.at_bound;
+  if (!summary.shared.empty()) s["shared"] = summary.shared;
   return s;
 }
 

@@ -2,7 +2,11 @@
 // The rheology JSON file (DESIGN.md "Rheology JSON"):
 //   {"disordered": {q6, mu_s, mu_m, I0, phi_max, a, b, stderr{...}, n_points, rms},
 //    "ordered": {...}, "interpolation": "linear_q6"}
-// stderr, n_points and rms are optional (the paper's Table I has none).
+// stderr, n_points and rms are optional (the paper's Table I has none). A fit also writes, all
+// optional: rms_mu, rms_phi (absolute RMS residuals; rms is that of the whitened residuals),
+// correlation {parameters: [names], matrix: [[...]]} (null where unavailable), at_bound and
+// shared (parameter names).
+#include <vector>
 #include <map>
 #include <optional>
 #include <string>
@@ -15,6 +19,10 @@ struct StateFitSummary {
   std::map<std::string, double> standard_error;  // "stderr" in the file, by parameter name
   std::optional<long> n_points;
   std::optional<double> rms;
+  std::optional<double> rms_mu, rms_phi;
+  std::vector<std::string> correlation_parameters;
+  std::vector<std::vector<double>> correlation;  // NaN where unavailable (null in the file)
+  std::vector<std::string> at_bound, shared;
 };
 
 struct RheologyFile {
