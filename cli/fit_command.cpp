@@ -1,29 +1,176 @@
-// granflow fit PROFILES.h5... -o RHEOLOGY.json: fit ordered and disordered mu(I), phi(I).
+// granflow fit PROFILES.h5|DATA.csv... -o RHEOLOGY.json: select the ordered and disordered bins,
+// fit μ(I) and φ(I) to each with Ceres, print the paper's Table I layout with standard errors,
+// write the rheology file; --check compares the fitted q6-weighted model with every flowing bin.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
 #include "commands.hpp"
+#include "granflow/fitting/bin_selection.hpp"
+#include "granflow/fitting/fit_data.hpp"
+#include "granflow/fitting/model_check.hpp"
+#include "granflow/fitting/rheology_file.hpp"
+#include "granflow/fitting/rheology_fit.hpp"
 #include "granflow/io/error.hpp"
 
 namespace granflow::cli {
 namespace {
 
-struct FitOptions {
+using namespace granflow::fitting;
+
+struct FitCommandOptions {
   std::vector<std::string> inputs;
   std::string output_path;
+  SelectionRules rules;
+  std::string share;
+  std::string robust = "none";
+  double robust_scale = 0.0;
+  double mu_std_floor = 1e-3, phi_std_floor = 1e-3;
+  std::string covariance = "scaled";
+  bool check = false;
+  double check_tolerance = 0.1;
+  std::size_t worst = 5;
 };
 
-void run_fit(const FitOptions& options, const Invocation&) {
-  throw Error("fit: the rheology fit is not built yet (issue #5); " + options.output_path + " was not written",
-              ErrorKind::not_available);
+void print_selection(const BinSelection& s, const SelectionRules& rules, std::size_t n_inputs) {
+  std::printf("bins: %zu from %zu input%s (a dropped bin is counted by the first rule that drops it)\n", s.total,
+              n_inputs, n_inputs == 1 ? "" : "s");
+  for (const RuleCount& r : s.dropped) std::printf("  dropped %8zu  %s\n", r.count, r.rule.c_str());
+  std::printf("  fitted  %8zu  disordered: q6 < %g\n", s.disordered.size(), rules.disordered_q6_max);
+  std::printf("  fitted  %8zu  ordered: q6 > %g\n", s.ordered.size(), rules.ordered_q6_min);
+}
+
+// "0.3800 ± 0.0012", "0.3800 (on bound)" or "0.3800 ± n/a".
+std::string cell(const StateFit& fit, std::size_t i) {
+  char text[64];
+  const Parameter p = kParameters[i];
+  const double v = value_of(fit.parameters, p), e = fit.standard_error[i];
+  bool on_bound = false;
+  for (Parameter b : fit.at_bound) on_bound = on_bound || b == p;
+  if (on_bound) std::snprintf(text, sizeof text, "%.4f (on bound)", v);
+  else if (std::isfinite(e)) std::snprintf(text, sizeof text, "%.4f ± %.4f", v, e);
+  else std::snprintf(text, sizeof text, "%.4f ± n/a", v);
+  return text;
+}
+
+void print_table(const std::vector<StateFit>& fits) {
+  std::printf("\nrheology (the paper's Table I layout; ± one standard error)\n");
+  std::printf("%-11s %-6s", "state", "q6");
+  for (Parameter p : kParameters) std::printf(" %-17s", parameter_name(p));
+  std::printf(" %7s %7s\n", "n", "rms");
+  for (const StateFit& f : fits) {
+    std::printf("%-11s %-6.3f", f.name.c_str(), f.parameters.q6);
+    for (std::size_t i = 0; i < kParameters.size(); ++i) {
+      // "±" is two bytes in UTF-8: pad by bytes + 1 to keep the columns.
+      const std::string c = cell(f, i);
+      std::printf(" %-*s", c.find("±") == std::string::npos ? 17 : 18, c.c_str());
+    }
+    std::printf(" %7zu %7.3f\n", f.n_points, f.rms);
+  }
+  for (const StateFit& f : fits) {
+    std::printf("\n%s: reduced chi-square mu %.3g, phi %.3g; rms residual mu %.3g, phi %.3g; %d iterations\n",
+                f.name.c_str(), f.reduced_chi_square_mu, f.reduced_chi_square_phi, f.rms_mu, f.rms_phi,
+                f.iterations);
+    if (!f.shared.empty()) {
+      std::printf("  shared with the other state:");
+      for (Parameter p : f.shared) std::printf(" %s", parameter_name(p));
+      std::printf("\n");
+    }
+    for (Parameter p : f.at_bound)
+      std::printf("  warning: %s is on its bound; it was held fixed for the covariance\n", parameter_name(p));
+    if (!f.covariance_available) {
+      std::printf("  no standard errors: %s\n", f.covariance_note.c_str());
+      continue;
+    }
+    std::printf("  correlation %8s", "");
+    for (Parameter p : kParameters) std::printf(" %7s", parameter_name(p));
+    std::printf("\n");
+    for (std::size_t i = 0; i < kParameters.size(); ++i) {
+      std::printf("  %19s", parameter_name(kParameters[i]));
+      for (std::size_t j = 0; j < kParameters.size(); ++j) {
+        const double c = f.correlation(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+        if (std::isfinite(c)) std::printf(" %7.3f", c);
+        else std::printf(" %7s", "-");
+      }
+      std::printf("\n");
+    }
+  }
+}
+
+void print_check(const ModelCheck& c) {
+  std::printf("\nmodel check (q6-weighted rheology) on %zu flowing bins: within ±%g%%: mu %.1f%%, phi %.1f%%, both %.1f%%\n",
+              c.n_bins, 100 * c.tolerance, 100 * c.mu_within, 100 * c.phi_within, 100 * c.both_within);
+  if (c.worst.empty()) return;
+  std::printf("  worst bins: %8s %6s %8s %8s %8s %8s %8s %8s  origin\n", "I", "q6", "mu", "mu_th", "err", "phi",
+              "phi_th", "err");
+  for (const BinPrediction& p : c.worst)
+    std::printf("  %11s %8.4f %6.3f %8.4f %8.4f %7.1f%% %8.4f %8.4f %7.1f%%  %s\n", "", p.I, p.q6, p.mu, p.mu_th,
+                100 * p.mu_error, p.phi, p.phi_th, 100 * p.phi_error, p.origin.c_str());
+}
+
+void run_fit(const FitCommandOptions& options, const Invocation&) {
+  FitOptions fit_options;
+  fit_options.shared = parse_shared_parameters(options.share);
+  fit_options.robust = parse_robust_loss(options.robust);
+  fit_options.robust_scale = options.robust_scale;
+  fit_options.mu_std_floor = options.mu_std_floor;
+  fit_options.phi_std_floor = options.phi_std_floor;
+  if (options.covariance == "scaled") fit_options.covariance = CovarianceScaling::reduced_chi_square;
+  else if (options.covariance == "absolute") fit_options.covariance = CovarianceScaling::absolute;
+  else throw Error("--covariance: unknown scaling '" + options.covariance + "' (choose scaled or absolute)");
+  validate(options.rules);
+
+  FitData bins;
+  for (const std::string& input : options.inputs) {
+    FitData more = read_fit_data(input);
+    bins.insert(bins.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+  }
+  BinSelection selection = select_bins(bins, options.rules);
+  print_selection(selection, options.rules, options.inputs.size());
+
+  std::vector<StateFit> fits = fit_rheology(
+      {{"disordered", std::move(selection.disordered)}, {"ordered", std::move(selection.ordered)}}, fit_options);
+  RheologyFile file = make_rheology_file(fits[0], fits[1]);
+  if (!(file.rheology.ordered.q6 > file.rheology.disordered.q6))
+    throw Error("fit: the ordered bins' mean q6 does not exceed the disordered bins' (check the thresholds)");
+  print_table(fits);
+  if (options.check) print_check(check_model(file.rheology, selection.flowing, options.check_tolerance, options.worst));
+  write_rheology_file(options.output_path, file);
+  std::printf("\nwrote %s\n", options.output_path.c_str());
 }
 
 }  // namespace
 
 void add_fit_command(CLI::App& app, const Invocation& invocation) {
-  auto options = std::make_shared<FitOptions>();
+  auto o = std::make_shared<FitCommandOptions>();
   CLI::App* fit = app.add_subcommand("fit", "Fit the mu(I) and phi(I) rheology of the ordered and disordered regions");
-  fit->add_option("profiles", options->inputs, "Profiles files (HDF5) or CSV files (I,mu,phi,q6[,mu_std,phi_std])")
+  fit->add_option("profiles", o->inputs, "Profiles files (HDF5) or CSV files (I,mu,phi,q6[,mu_std,phi_std])")
       ->required();
-  fit->add_option("-o,--output", options->output_path, "Rheology file to write (JSON)")->required();
-  fit->callback([options, invocation] { run_fit(*options, invocation); });
+  fit->add_option("-o,--output", o->output_path, "Rheology file to write (JSON)")->required();
+  fit->add_option("--disordered-q6-max", o->rules.disordered_q6_max, "Disordered bins have q6 below this")
+      ->capture_default_str();
+  fit->add_option("--ordered-q6-min", o->rules.ordered_q6_min, "Ordered bins have q6 above this")->capture_default_str();
+  fit->add_option("--I-floor", o->rules.I_floor, "Bins with I below this are not flowing (the fixed bed)")
+      ->capture_default_str();
+  fit->add_option("--base-exclusion", o->rules.base_exclusion, "Drop bins whose centre is closer than this to the base y = 0")
+      ->capture_default_str();
+  fit->add_option("--surface-exclusion", o->rules.surface_exclusion,
+                  "Drop bins whose centre is closer than this to the free surface")
+      ->capture_default_str();
+  fit->add_option("--share", o->share, "Parameters fitted jointly for both states, e.g. I0,b (default: none)");
+  fit->add_option("--robust", o->robust, "Robust loss: none, huber or cauchy")->capture_default_str();
+  fit->add_option("--robust-scale", o->robust_scale,
+                  "Robust loss scale in standard deviations (0: Huber 1.345, Cauchy 2.385)")
+      ->capture_default_str();
+  fit->add_option("--mu-std-floor", o->mu_std_floor, "Weights are 1/max(mu_std, this)")->capture_default_str();
+  fit->add_option("--phi-std-floor", o->phi_std_floor, "Weights are 1/max(phi_std, this)")->capture_default_str();
+  fit->add_option("--covariance", o->covariance,
+                  "scaled: standard errors scaled by the reduced chi-square; absolute: std taken as the true sigma")
+      ->capture_default_str();
+  fit->add_flag("--check", o->check, "Compare the fitted q6-weighted model with every flowing bin");
+  fit->add_option("--check-tolerance", o->check_tolerance, "Relative tolerance of the model check")->capture_default_str();
+  fit->add_option("--worst", o->worst, "Number of worst bins the model check lists")->capture_default_str();
+  fit->callback([o, invocation] { run_fit(*o, invocation); });
 }
 
 }  // namespace granflow::cli

@@ -41,8 +41,8 @@ BinSelection select_bins(const FitData& bins, const SelectionRules& rules) {
   s.total = bins.size();
   RuleCount empty{"undefined: NaN in I, mu, phi, q6, mu_std or phi_std", 0};
   RuleCount still{"not flowing: I < " + number(rules.I_floor), 0};
-  RuleCount base{"near the base: height above y = 0 below " + number(rules.base_exclusion), 0};
-  RuleCount surface{"near the free surface: depth below it under " + number(rules.surface_exclusion), 0};
+  RuleCount base{"near the base: centre less than " + number(rules.base_exclusion) + " above y = 0", 0};
+  RuleCount surface{"near the free surface: centre less than " + number(rules.surface_exclusion) + " below it", 0};
   RuleCount partial{"partially ordered: " + number(rules.disordered_q6_max) + " <= q6 <= " +
                         number(rules.ordered_q6_min) + " (model check only)",
                     0};

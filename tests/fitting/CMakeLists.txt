@@ -1,1 +1,2 @@
 granflow_test(rheology_test SOURCES rheology_test.cpp LIBS granflow_fitting)
+granflow_test(rheology_fit_test SOURCES rheology_fit_test.cpp LIBS granflow_fitting)

@@ -1,0 +1,42 @@
+#pragma once
+// Synthetic fit data from known rheology parameters, for the fitting tests.
+#include <cmath>
+#include <random>
+
+#include "granflow/fitting/fit_data.hpp"
+#include "granflow/fitting/rheology.hpp"
+
+namespace granflow::fitting::testing {
+
+// The paper's Table I (DESIGN.md), the truth of the synthetic tests.
+inline RheologyParameters table1_disordered() { return {0.08, 0.38, 0.73, 0.38, 0.59, 0.18, 1.18}; }
+inline RheologyParameters table1_ordered() { return {0.94, 0.33, 0.56, 0.38, 0.67, 0.08, 1.18}; }
+
+struct Synthetic {
+  std::size_t n = 40;
+  double I_min = 0.02, I_max = 1.0;  // log-spaced, spanning I0 as DEM channel data do
+  double sigma_mu = 0.0, sigma_phi = 0.0;  // Gaussian noise added to μ and φ
+  // The std written into the bins (what the fit weighs by); < 0: no std (CSV without columns).
+  double std_mu = 0.01, std_phi = 0.004;
+  unsigned seed = 1;
+};
+
+inline FitData synthetic_bins(const RheologyParameters& p, const Synthetic& s) {
+  std::mt19937 rng(s.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  FitData bins;
+  for (std::size_t i = 0; i < s.n; ++i) {
+    FitBin b;
+    b.I = s.I_min * std::pow(s.I_max / s.I_min, static_cast<double>(i) / static_cast<double>(s.n - 1));
+    b.mu = friction_coefficient(b.I, p.mu_s, p.mu_m, p.I0) + s.sigma_mu * normal(rng);
+    b.phi = volume_fraction(b.I, p.phi_max, p.a, p.b) + s.sigma_phi * normal(rng);
+    b.q6 = p.q6;
+    if (s.std_mu >= 0) b.mu_std = s.std_mu;
+    if (s.std_phi >= 0) b.phi_std = s.std_phi;
+    b.origin = "synthetic " + std::to_string(i);
+    bins.push_back(b);
+  }
+  return bins;
+}
+
+}  // namespace granflow::fitting::testing
