@@ -15,7 +15,8 @@
 // p = (μs, μm, I0, φmax, a, b) by the linear map μm = μs + Δ: C_p = T C_θ Tᵀ. By default
 // (CovarianceScaling::reduced_chi_square) the block of the μ parameters is multiplied by the
 // reduced chi-square χ²_ν = Σ r_μ² / (n_μ − p_μ) of the μ residuals, and the φ block by that of
-// the φ residuals (the two laws share no parameter, so C is block diagonal between them). This
+// the φ residuals (the two laws share no parameter, so C is block diagonal between them; with
+// shared parameters the χ²_ν of a law is pooled over the states fitted together). This
 // makes the std only relative weights: the absolute scale comes from the scatter about the fit.
 // The choice is decided by tests/fitting/covariance_calibration_test.cpp: with the true σ both
 // are calibrated; with the std of the sets instead of the std of their mean (σ off by √sets, as in

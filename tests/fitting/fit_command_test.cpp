@@ -1,0 +1,136 @@
+// `granflow fit` end to end: a profiles file written by io::write_profiles in the DEM format is
+// fitted by the binary; exit codes, printed rules and counts, the table, the JSON, the errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "../io/test_files.hpp"
+#include "granflow/fitting/rheology_file.hpp"
+#include "granflow/fitting/rheology_fit.hpp"
+#include "synthetic_profiles.hpp"
+
+namespace granflow::fitting {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& arguments) {
+  std::string command = std::string(GRANFLOW_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+void expect_truth(const RheologyFile& f, double relative) {
+  const Rheology truth = testing::synthetic_truth();
+  for (Parameter p : kParameters) {
+    EXPECT_NEAR(value_of(f.rheology.disordered, p), value_of(truth.disordered, p), relative * value_of(truth.disordered, p))
+        << parameter_name(p);
+    EXPECT_NEAR(value_of(f.rheology.ordered, p), value_of(truth.ordered, p), relative * value_of(truth.ordered, p))
+        << parameter_name(p);
+  }
+}
+
+TEST(FitCommand, FitsAProfilesFileEndToEnd) {
+  granflow::testing::ScratchFolder dir;
+  io::write_profiles(dir.file("p.h5"), testing::synthetic_profiles());
+  Result r = run("fit " + dir.file("p.h5") + " -o " + dir.file("r.json") + " --check");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Each rule with its count (synthetic_profiles.hpp documents them).
+  EXPECT_THAT(r.output, HasSubstr("bins: 300 from 1 input"));
+  EXPECT_THAT(r.output, HasSubstr("dropped       60  undefined"));
+  EXPECT_THAT(r.output, HasSubstr("dropped       30  not flowing: I < 0.001"));
+  EXPECT_THAT(r.output, HasSubstr("dropped        0  near the base: centre less than 1 above y = 0"));
+  EXPECT_THAT(r.output, HasSubstr("dropped       10  near the free surface"));
+  EXPECT_THAT(r.output, HasSubstr("dropped       68  partially ordered"));
+  EXPECT_THAT(r.output, HasSubstr("fitted        80  disordered: q6 < 0.2"));
+  EXPECT_THAT(r.output, HasSubstr("fitted        52  ordered: q6 > 0.93"));
+  // Table I layout: q̄6 then the six parameters.
+  EXPECT_THAT(r.output, HasSubstr("state       q6     mu_s              mu_m              I0"));
+  EXPECT_THAT(r.output, HasSubstr("disordered  0.050  0.3800 ± 0.0000"));
+  EXPECT_THAT(r.output, HasSubstr("ordered     0.970  0.3300 ± 0.0000"));
+  // The model check: the partially ordered bins follow the q6 interpolation exactly.
+  EXPECT_THAT(r.output, HasSubstr("on 200 flowing bins: within ±10%: mu 100.0%, phi 100.0%, both 100.0%"));
+  RheologyFile f = read_rheology_file(dir.file("r.json"));
+  expect_truth(f, 1e-8);
+  EXPECT_EQ(*f.disordered_fit.n_points, 80);
+  EXPECT_EQ(*f.ordered_fit.n_points, 52);
+  EXPECT_EQ(f.ordered_fit.standard_error.size(), 6u);
+}
+
+TEST(FitCommand, SharesI0AndBAndTakesThresholdFlagsAndCsv) {
+  granflow::testing::ScratchFolder dir;
+  io::write_profiles(dir.file("p.h5"), testing::synthetic_profiles());
+  std::ofstream(dir.file("extra.csv")) << "I,mu,phi,q6,mu_std,phi_std\n0.3,0.5,0.5,0.5,0.01,0.004\n";
+  Result r = run("fit " + dir.file("p.h5") + " " + dir.file("extra.csv") + " -o " + dir.file("r.json") +
+                 " --share I0,b --surface-exclusion 3 --I-floor 0.05 --ordered-q6-min 0.9 --disordered-q6-max 0.3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("bins: 301 from 2 inputs"));
+  EXPECT_THAT(r.output, HasSubstr("not flowing: I < 0.05"));
+  EXPECT_THAT(r.output, HasSubstr("near the free surface: centre less than 3 below it"));
+  EXPECT_THAT(r.output, HasSubstr("shared with the other state: I0 b"));
+  EXPECT_THAT(r.output, HasSubstr("ordered: q6 > 0.9"));
+  RheologyFile f = read_rheology_file(dir.file("r.json"));
+  expect_truth(f, 1e-8);
+  EXPECT_EQ(f.rheology.disordered.I0, f.rheology.ordered.I0);
+  EXPECT_THAT(f.ordered_fit.shared, ::testing::ElementsAre("I0", "b"));
+}
+
+TEST(FitCommand, ProfilesWithoutQ6AreAnErrorAndNothingIsWritten) {
+  granflow::testing::ScratchFolder dir;
+  io::write_profiles(dir.file("p.h5"), testing::synthetic_profiles(false));
+  Result r = run("fit " + dir.file("p.h5") + " -o " + dir.file("r.json"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "granflow: " + dir.file("p.h5") +
+                          ": has no /mean/q6 and /std/q6; the fit needs the order parameter q6 to tell ordered from "
+                          "disordered bins\n");
+  EXPECT_FALSE(std::filesystem::exists(dir.file("r.json")));
+}
+
+TEST(FitCommand, BadInputsAreOneLineErrors) {
+  granflow::testing::ScratchFolder dir;
+  std::ofstream(dir.file("bad.csv")) << "I,mu,phi,q6\n0.1,0.4,0.6,0.1\n0.2,-0.4,0.6,0.1\n";
+  Result bad = run("fit " + dir.file("bad.csv") + " -o " + dir.file("r.json"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.output, "granflow: " + dir.file("bad.csv") + ":3: mu = -0.4 is negative\n");
+
+  std::ofstream(dir.file("few.csv")) << "I,mu,phi,q6\n0.1,0.4,0.6,0.1\n0.2,0.45,0.58,0.1\n0.3,0.5,0.57,0.1\n"
+                                        "0.4,0.52,0.56,0.1\n0.1,0.3,0.66,0.95\n";
+  Result few = run("fit " + dir.file("few.csv") + " -o " + dir.file("r.json"));
+  EXPECT_EQ(few.exit_code, 1);
+  EXPECT_THAT(few.output, HasSubstr("granflow: ordered: 1 bins selected, a fit needs at least 4"));
+
+  std::ofstream(dir.file("flat.csv")) << "I,mu,phi,q6\n0.1,0.4,0.6,0.1\n0.1,0.41,0.6,0.1\n0.1,0.4,0.61,0.1\n"
+                                         "0.1,0.42,0.6,0.1\n";
+  Result flat = run("fit " + dir.file("flat.csv") + " -o " + dir.file("r.json"));
+  EXPECT_THAT(flat.output, HasSubstr("disordered: all 4 bins have the same I = 0.1"));
+
+  EXPECT_THAT(run("fit " + dir.file("flat.csv") + " -o r.json --share mu_m").output, HasSubstr("mu_m cannot be shared"));
+  EXPECT_THAT(run("fit " + dir.file("flat.csv") + " -o r.json --robust l1").output, HasSubstr("unknown loss 'l1'"));
+  EXPECT_EQ(run("fit " + dir.file("missing.h5") + " -o r.json").output, "granflow: " + dir.file("missing.h5") + ": no such file\n");
+  EXPECT_FALSE(std::filesystem::exists(dir.file("r.json")));
+}
+
+TEST(FitCommand, HelpListsTheFlags) {
+  Result r = run("fit --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* flag : {"--disordered-q6-max", "--ordered-q6-min", "--I-floor", "--base-exclusion",
+                           "--surface-exclusion", "--share", "--robust", "--check", "--covariance"})
+    EXPECT_THAT(r.output, HasSubstr(flag));
+}
+
+}  // namespace
+}  // namespace granflow::fitting
