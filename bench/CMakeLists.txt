@@ -1,2 +1,6 @@
 # Benchmarks print tables (Google Benchmark or a bench program); `make bench` builds them.
 add_custom_target(benchmarks)
+
+add_executable(fit_bench fit_bench.cpp)
+target_link_libraries(fit_bench PRIVATE granflow_fitting)
+add_dependencies(benchmarks fit_bench)

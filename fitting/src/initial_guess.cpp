@@ -11,19 +11,25 @@ namespace {
 
 // At most this many points enter the scan (every k-th of a larger set): the scan only needs the
 // basin, Ceres refines with every point.
-constexpr std::size_t kScanPoints = 2048;
+constexpr std::size_t kScanPoints = 512;
 
 struct LinearFit {
   double c0, c1, cost;
 };
 
-// Weighted least squares of value ≈ c0 + c1 f(I) over the (strided) points.
+// Every k-th point, at most kScanPoints of them.
+std::vector<WeightedPoint> scan_subset(const std::vector<WeightedPoint>& points) {
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / kScanPoints);
+  std::vector<WeightedPoint> subset;
+  for (std::size_t i = 0; i < points.size(); i += stride) subset.push_back(points[i]);
+  return subset;
+}
+
+// Weighted least squares of value ≈ c0 + c1 f(I).
 template <class F>
 LinearFit linear_fit(const std::vector<WeightedPoint>& points, F f) {
-  const std::size_t stride = std::max<std::size_t>(1, points.size() / kScanPoints);
   double s = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-  for (std::size_t i = 0; i < points.size(); i += stride) {
-    const WeightedPoint& p = points[i];
+  for (const WeightedPoint& p : points) {
     const double w = 1.0 / (p.sigma * p.sigma), x = f(p.I), y = p.value;
     s += w, sx += w * x, sy += w * y, sxx += w * x * x, sxy += w * x * y, syy += w * y * y;
   }
@@ -41,7 +47,8 @@ double clamp_open(double v, double lower, double upper) {
 
 }  // namespace
 
-std::array<double, 3> friction_initial_guess(const std::vector<WeightedPoint>& points) {
+std::array<double, 3> friction_initial_guess(const std::vector<WeightedPoint>& all_points) {
+  const std::vector<WeightedPoint> points = scan_subset(all_points);
   auto [lo, hi] = std::minmax_element(points.begin(), points.end(),
                                       [](const WeightedPoint& a, const WeightedPoint& b) { return a.I < b.I; });
   const double I_min = lo->I, I_max = hi->I;
@@ -62,9 +69,11 @@ std::array<double, 3> friction_initial_guess(const std::vector<WeightedPoint>& p
 std::array<double, 3> volume_fraction_initial_guess(const std::vector<WeightedPoint>& points) {
   std::array<double, 3> best{0.0, 0.0, 1.0};
   double best_cost = std::numeric_limits<double>::infinity();
+  std::vector<WeightedPoint> log_points = scan_subset(points);  // I replaced by log I: I^b = exp(b log I)
+  for (WeightedPoint& p : log_points) p.I = std::log(p.I);
   for (int k = 1; k <= 60; ++k) {
     const double b = 0.05 * k;  // b in (0, 3]
-    LinearFit f = linear_fit(points, [b](double I) { return std::pow(I, b); });  // φ = φmax − a I^b
+    LinearFit f = linear_fit(log_points, [b](double log_I) { return std::exp(b * log_I); });  // φ = φmax − a I^b
     if (f.cost < best_cost) best_cost = f.cost, best = {f.c0, -f.c1, b};
   }
   const double inf = std::numeric_limits<double>::infinity();

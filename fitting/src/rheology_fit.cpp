@@ -23,6 +23,9 @@ int theta_index(Parameter p) { return static_cast<int>(p); }
 
 bool is_friction_parameter(int k) { return k < kPhiMax; }
 
+// Ceres' autodiff keeps up to 56 residual Jets of size 3 on the stack; larger blocks allocate.
+constexpr int kResidualsPerBlock = 48;
+
 // μ residuals of a run of bins: r_i = (μ_i − μ(I_i; μs, μs + Δ, I0)) / s_i.
 struct FrictionResiduals {
   const WeightedPoint* points;
@@ -31,7 +34,7 @@ struct FrictionResiduals {
   bool operator()(const T* mu_s, const T* delta, const T* I0, T* r) const {
     const T mu_m = mu_s[0] + delta[0];
     for (int i = 0; i < count; ++i)
-      r[i] = (points[i].value - friction_coefficient(T(points[i].I), mu_s[0], mu_m, I0[0])) / points[i].sigma;
+      r[i] = (points[i].value - friction_coefficient(points[i].I, mu_s[0], mu_m, I0[0])) / points[i].sigma;
     return true;
   }
 };
@@ -43,7 +46,7 @@ struct VolumeFractionResiduals {
   template <class T>
   bool operator()(const T* phi_max, const T* a, const T* b, T* r) const {
     for (int i = 0; i < count; ++i)
-      r[i] = (points[i].value - volume_fraction(T(points[i].I), phi_max[0], a[0], b[0])) / points[i].sigma;
+      r[i] = (points[i].value - volume_fraction(points[i].I, phi_max[0], a[0], b[0])) / points[i].sigma;
     return true;
   }
 };
@@ -80,16 +83,14 @@ void check_group(const FitGroup& g, const FitOptions& options) {
     }
     if (!(b.I > 0.0)) throw Error(b.origin + ": I = 0; the fit needs I > 0 (set an I floor above 0)");
   }
-  std::vector<double> I;
-  for (const FitBin& b : g.bins) I.push_back(b.I);
-  std::sort(I.begin(), I.end());
-  const auto distinct = std::unique(I.begin(), I.end()) - I.begin();
-  if (distinct == 1)
-    throw Error(g.name + ": all " + std::to_string(g.bins.size()) + " bins have the same I = " + number(I[0]) +
+  // Distinct values of I, counted up to three: the smallest, the largest, and one in between.
+  auto [lo, hi] = std::minmax_element(g.bins.begin(), g.bins.end(),
+                                      [](const FitBin& a, const FitBin& b) { return a.I < b.I; });
+  if (lo->I == hi->I)
+    throw Error(g.name + ": all " + std::to_string(g.bins.size()) + " bins have the same I = " + number(lo->I) +
                 "; mu(I) and phi(I) need a range of I");
-  if (distinct < 3)
-    throw Error(g.name + ": only " + std::to_string(distinct) +
-                " distinct values of I; mu(I) and phi(I) have three parameters each");
+  const bool third = std::any_of(g.bins.begin(), g.bins.end(), [&](const FitBin& b) { return b.I != lo->I && b.I != hi->I; });
+  if (!third) throw Error(g.name + ": only 2 distinct values of I; mu(I) and phi(I) have three parameters each");
 }
 
 struct Bounds {
@@ -114,14 +115,15 @@ std::unique_ptr<ceres::LossFunction> make_loss(const FitOptions& o) {
 }
 
 // One Ceres problem over the given groups; shared parameters are one block for all of them.
-std::vector<StateFit> fit_together(const std::vector<FitGroup>& groups, const FitOptions& options) {
-  const std::size_t n_groups = groups.size();
+std::vector<StateFit> fit_together(const std::vector<const FitGroup*>& group_list, const FitOptions& options) {
+  auto group = [&](std::size_t g) -> const FitGroup& { return *group_list[g]; };
+  const std::size_t n_groups = group_list.size();
   std::vector<std::vector<WeightedPoint>> mu_points(n_groups), phi_points(n_groups);
   std::vector<std::array<double, kThetaSize>> theta(n_groups);
   for (std::size_t g = 0; g < n_groups; ++g) {
-    check_group(groups[g], options);
-    mu_points[g] = weighted_points(groups[g], &FitBin::mu, &FitBin::mu_std, options.mu_std_floor, "mu");
-    phi_points[g] = weighted_points(groups[g], &FitBin::phi, &FitBin::phi_std, options.phi_std_floor, "phi");
+    check_group(group(g), options);
+    mu_points[g] = weighted_points(group(g), &FitBin::mu, &FitBin::mu_std, options.mu_std_floor, "mu");
+    phi_points[g] = weighted_points(group(g), &FitBin::phi, &FitBin::phi_std, options.phi_std_floor, "phi");
     std::array<double, 3> m = friction_initial_guess(mu_points[g]);
     std::array<double, 3> f = volume_fraction_initial_guess(phi_points[g]);
     theta[g] = {m[0], m[1], m[2], f[0], f[1], f[2]};
@@ -144,13 +146,13 @@ std::vector<StateFit> fit_together(const std::vector<FitGroup>& groups, const Fi
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // one loss, owned here
   ceres::Problem problem(problem_options);
-  // With a robust loss every residual is its own block (the loss acts on a block's squared
-  // norm); without, one block per group and law is the same sum of squares, evaluated faster.
+  // Residual blocks of kResidualsPerBlock bins (their Jets stay on the stack in Ceres' autodiff);
+  // with a robust loss every residual is its own block, as the loss acts on a block's squared norm.
   std::vector<ceres::ResidualBlockId> mu_blocks, phi_blocks;
   for (std::size_t g = 0; g < n_groups; ++g) {
     const int n = static_cast<int>(mu_points[g].size());
-    const int run = loss ? 1 : n;
-    for (int start = 0; start < n; start += run) {
+    for (int start = 0; start < n;) {
+      const int run = loss ? 1 : std::min(kResidualsPerBlock, n - start);
       using Mu = ceres::AutoDiffCostFunction<FrictionResiduals, ceres::DYNAMIC, 1, 1, 1>;
       using Phi = ceres::AutoDiffCostFunction<VolumeFractionResiduals, ceres::DYNAMIC, 1, 1, 1>;
       mu_blocks.push_back(problem.AddResidualBlock(
@@ -159,6 +161,7 @@ std::vector<StateFit> fit_together(const std::vector<FitGroup>& groups, const Fi
       phi_blocks.push_back(problem.AddResidualBlock(
           new Phi(new VolumeFractionResiduals{phi_points[g].data() + start, run}, run), loss.get(),
           block[g][kPhiMax], block[g][kA], block[g][kB]));
+      start += run;
     }
   }
   std::vector<double*> unique_blocks;
@@ -175,7 +178,7 @@ std::vector<StateFit> fit_together(const std::vector<FitGroup>& groups, const Fi
     }
 
   ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // JᵀJ is 3×3 to 12×12
   solver_options.max_num_iterations = options.max_iterations;
   // Tight tolerances: noise-free data must be recovered to 1e-8 relative (rheology_fit_test).
   solver_options.function_tolerance = 1e-15;
@@ -185,7 +188,7 @@ std::vector<StateFit> fit_together(const std::vector<FitGroup>& groups, const Fi
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
   std::string names;
-  for (const FitGroup& g : groups) names += (names.empty() ? "" : " + ") + g.name;
+  for (const FitGroup* g : group_list) names += (names.empty() ? "" : " + ") + g->name;
   if (summary.termination_type != ceres::CONVERGENCE)
     throw Error(names + ": the fit did not converge (" + summary.message + ")", ErrorKind::no_solution);
   for (double* ptr : unique_blocks)
@@ -218,12 +221,12 @@ std::vector<StateFit> fit_together(const std::vector<FitGroup>& groups, const Fi
     return dof > 0 ? 2.0 * cost / dof : kNaN;
   };
   std::size_t n_total = 0;
-  for (const FitGroup& g : groups) n_total += g.bins.size();
+  for (const FitGroup* g : group_list) n_total += g->bins.size();
   const double chi2_mu = law_chi_square(mu_blocks, free_mu, n_total);
   const double chi2_phi = law_chi_square(phi_blocks, free_phi, n_total);
 
   ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  covariance_options.algorithm_type = ceres::SPARSE_QR;
   // cond(J) up to 1e9: the whitened columns of μ and φ parameters differ by orders of magnitude.
   covariance_options.min_reciprocal_condition_number = 1e-18;
   ceres::Covariance covariance(covariance_options);
@@ -235,14 +238,14 @@ std::vector<StateFit> fit_together(const std::vector<FitGroup>& groups, const Fi
   std::vector<StateFit> fits(n_groups);
   for (std::size_t g = 0; g < n_groups; ++g) {
     StateFit& fit = fits[g];
-    const FitGroup& group = groups[g];
+    const FitGroup& current = group(g);
     const std::array<double*, kThetaSize>& t = block[g];
-    fit.name = group.name;
+    fit.name = current.name;
     double q6_sum = 0.0;
-    for (const FitBin& b : group.bins) q6_sum += b.q6;
-    fit.parameters = {q6_sum / static_cast<double>(group.bins.size()),
+    for (const FitBin& b : current.bins) q6_sum += b.q6;
+    fit.parameters = {q6_sum / static_cast<double>(current.bins.size()),
                       *t[kMuS],    *t[kMuS] + *t[kDelta], *t[kI0], *t[kPhiMax], *t[kA], *t[kB]};
-    fit.n_points = group.bins.size();
+    fit.n_points = current.bins.size();
     fit.iterations = static_cast<int>(summary.iterations.size());
     fit.reduced_chi_square_mu = chi2_mu;
     fit.reduced_chi_square_phi = chi2_phi;
@@ -251,13 +254,13 @@ std::vector<StateFit> fit_together(const std::vector<FitGroup>& groups, const Fi
     // RMS residuals: whitened (μ and φ together) and absolute per law.
     double w2 = 0.0, mu2 = 0.0, phi2 = 0.0;
     const RheologyParameters& q = fit.parameters;
-    for (std::size_t i = 0; i < group.bins.size(); ++i) {
+    for (std::size_t i = 0; i < current.bins.size(); ++i) {
       const double dmu = mu_points[g][i].value - friction_coefficient(mu_points[g][i].I, q.mu_s, q.mu_m, q.I0);
       const double dphi = phi_points[g][i].value - volume_fraction(phi_points[g][i].I, q.phi_max, q.a, q.b);
       mu2 += dmu * dmu, phi2 += dphi * dphi;
       w2 += std::pow(dmu / mu_points[g][i].sigma, 2) + std::pow(dphi / phi_points[g][i].sigma, 2);
     }
-    const double n = static_cast<double>(group.bins.size());
+    const double n = static_cast<double>(current.bins.size());
     fit.rms = std::sqrt(w2 / (2 * n)), fit.rms_mu = std::sqrt(mu2 / n), fit.rms_phi = std::sqrt(phi2 / n);
 
     // Covariance of θ for this group (zero where a parameter is fixed on its bound), then of p.
@@ -365,11 +368,15 @@ std::vector<StateFit> fit_rheology(const std::vector<FitGroup>& groups, const Fi
   if (!(options.mu_std_floor > 0.0) || !(options.phi_std_floor > 0.0))
     throw Error("fit: the std floors must be positive (they bound the weights 1/max(std, floor))");
   if (options.robust_scale < 0.0) throw Error("fit: the robust loss scale must not be negative");
-  if (!options.shared.empty() && groups.size() > 1) return fit_together(groups, options);
+  if (!options.shared.empty() && groups.size() > 1) {
+    std::vector<const FitGroup*> all;
+    for (const FitGroup& g : groups) all.push_back(&g);
+    return fit_together(all, options);
+  }
   FitOptions independent = options;
   independent.shared.clear();
   std::vector<StateFit> fits;
-  for (const FitGroup& g : groups) fits.push_back(fit_together({g}, independent).front());
+  for (const FitGroup& g : groups) fits.push_back(fit_together({&g}, independent).front());
   return fits;
 }
 

@@ -17,15 +17,19 @@ struct RheologyParameters {
   double b = 0.0;
 };
 
+// The laws take the inertial number and the parameters as separate scalar types and return the
+// type of the expression: double data with ceres::Jet parameters (the fit) give a Jet, all double
+// (the continuum solver) give a double.
+
 // μ(I) = μs + (μm − μs) / (1 + I0/I)  [written as (μm − μs) I / (I + I0), finite at I = 0]
 template <class T, class P>
-T friction_coefficient(const T& I, const P& mu_s, const P& mu_m, const P& I0) {
+auto friction_coefficient(const T& I, const P& mu_s, const P& mu_m, const P& I0) {
   return mu_s + (mu_m - mu_s) * I / (I + I0);
 }
 
 // φ(I) = φmax − a I^b
 template <class T, class P>
-T volume_fraction(const T& I, const P& phi_max, const P& a, const P& b) {
+auto volume_fraction(const T& I, const P& phi_max, const P& a, const P& b) {
   using std::pow;
   return phi_max - a * pow(I, b);
 }

@@ -1,0 +1,94 @@
+// Fit time of the Ceres rheology fit against the number of bins (prints a table).
+//   cmake --build build --target fit_bench && build/bench/fit_bench
+// Synthetic noisy bins (the paper's Table I, σ_μ = 0.01, σ_φ = 0.004, I from 0.01 to 1), half
+// disordered and half ordered; each row is the median over repeated complete fits (input checks,
+// starting values, Ceres solve, covariance) of both states, in thread CPU time (what the fit
+// costs, robust to other jobs on the machine) and wall time; "first" is the row's first fit.
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "granflow/fitting/rheology_fit.hpp"
+
+namespace {
+
+using namespace granflow::fitting;
+
+FitData noisy_bins(const RheologyParameters& p, std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(std::log(0.01), std::log(1.0));
+  FitData bins(n);
+  for (FitBin& b : bins) {
+    b.I = std::exp(uniform(rng));
+    b.mu = friction_coefficient(b.I, p.mu_s, p.mu_m, p.I0) + 0.01 * normal(rng);
+    b.phi = volume_fraction(b.I, p.phi_max, p.a, p.b) + 0.004 * normal(rng);
+    b.q6 = p.q6;
+    b.mu_std = 0.01, b.phi_std = 0.004;
+  }
+  return bins;
+}
+
+double thread_cpu_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+struct Row {
+  double cold_cpu_ms;  // the first fit of a row: its memory is fresh from the kernel (page faults)
+  double cpu_ms, wall_ms;
+  int iterations;
+  double I0_error;  // standard error of I0 (disordered), to show the fit is real
+};
+
+Row time_fit(const std::vector<FitGroup>& groups, const FitOptions& options) {
+  std::vector<double> cpu, wall;
+  StateFit first;
+  const double cold0 = thread_cpu_ms();
+  fit_rheology(groups, options);
+  const double cold = thread_cpu_ms() - cold0;
+  auto start_all = std::chrono::steady_clock::now();
+  while (cpu.size() < 5 || (cpu.size() < 200 && std::chrono::steady_clock::now() - start_all < std::chrono::seconds(1))) {
+    const double c0 = thread_cpu_ms();
+    auto start = std::chrono::steady_clock::now();
+    std::vector<StateFit> fits = fit_rheology(groups, options);
+    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    cpu.push_back(thread_cpu_ms() - c0);
+    first = fits[0];
+  }
+  std::sort(cpu.begin(), cpu.end());
+  std::sort(wall.begin(), wall.end());
+  return {cold, cpu[cpu.size() / 2], wall[wall.size() / 2], first.iterations, first.standard_error[2]};
+}
+
+}  // namespace
+
+int main() {
+  const RheologyParameters dis{0.08, 0.38, 0.73, 0.38, 0.59, 0.18, 1.18}, ord{0.94, 0.33, 0.56, 0.38, 0.67, 0.08, 1.18};
+  std::printf("granflow fit_bench: complete fit of both states (checks, start, Ceres, covariance), 1 thread\n");
+  std::printf("%8s  %-20s %13s %9s %9s %5s %10s\n", "bins", "mode", "first cpu ms", "cpu ms", "wall ms", "iter",
+              "stderr I0");
+  struct Mode {
+    const char* name;
+    FitOptions options;
+  };
+  FitOptions shared;
+  shared.shared = {Parameter::I0, Parameter::b};
+  FitOptions huber;
+  huber.robust = RobustLoss::huber;
+  const std::vector<Mode> modes = {{"independent", {}}, {"shared I0,b", shared}, {"independent, Huber", huber}};
+  for (std::size_t n : {1000u, 10000u, 100000u}) {
+    std::vector<FitGroup> groups = {{"disordered", noisy_bins(dis, n / 2, 1)}, {"ordered", noisy_bins(ord, n / 2, 2)}};
+    for (const Mode& m : modes) {
+      Row r = time_fit(groups, m.options);
+      std::printf("%8zu  %-20s %13.2f %9.2f %9.2f %5d %10.2e\n", n, m.name, r.cold_cpu_ms, r.cpu_ms, r.wall_ms,
+                  r.iterations, r.I0_error);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
