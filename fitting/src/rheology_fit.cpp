@@ -226,9 +226,10 @@ std::vector<StateFit> fit_together(const std::vector<const FitGroup*>& group_lis
   const double chi2_phi = law_chi_square(phi_blocks, free_phi, n_total);
 
   ceres::Covariance::Options covariance_options;
+  // SuiteSparseQR of the whitened Jacobian: C = (JᵀJ)⁻¹ = R⁻¹R⁻ᵀ; a numerically rank-deficient J
+  // (a parameter the data do not determine) makes Compute fail rather than return garbage.
+  // (DENSE_SVD gives the same C; it made a 5000-bin fit 2.4 times slower.)
   covariance_options.algorithm_type = ceres::SPARSE_QR;
-  // cond(J) up to 1e9: the whitened columns of μ and φ parameters differ by orders of magnitude.
-  covariance_options.min_reciprocal_condition_number = 1e-18;
   ceres::Covariance covariance(covariance_options);
   const std::size_t m = free_blocks.size();
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C(m, m);

@@ -7,3 +7,4 @@ granflow_test(profile_data_test SOURCES profile_data_test.cpp LIBS granflow_fitt
 granflow_test(model_check_test SOURCES model_check_test.cpp LIBS granflow_fitting)
 granflow_test(fit_command_test SOURCES fit_command_test.cpp LIBS granflow_fitting)
 add_dependencies(fit_command_test granflow)
+granflow_test(covariance_calibration_slow_test SOURCES covariance_calibration_slow_test.cpp LIBS granflow_fitting SLOW)

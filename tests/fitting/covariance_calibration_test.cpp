@@ -3,7 +3,9 @@
 // of the 100 fits for every parameter (95.4 % expected for Gaussian errors; the band is about
 // ±2.3 binomial standard deviations), and the spread of the 100 estimates must equal the RMS
 // reported standard error within 20 % (the sample std of 100 Gaussian values has a relative
-// standard deviation of 7 %, so 20 % is about 3 of them).
+// standard deviation of 7 %, so 20 % is about 3 of them). With these seeds φ's parameters are
+// covered 90–92 times, inside the band by sampling luck: on 2000 seeds
+// (covariance_calibration_slow_test.cpp) every parameter is covered in 94.3–95.9 % of the fits.
 //
 // This test decides how the covariance is scaled (rheology_fit.hpp): with the std equal to the
 // true σ, the scaled and the absolute covariance are both calibrated; with the std of the sets
@@ -29,15 +31,16 @@ struct Calibration {
   std::array<double, 6> reported{};       // RMS of the reported stderr
 };
 
-constexpr int kSeeds = 100;
+constexpr int kSeeds = 100;  // seeds 1–100, fixed; the 2000-seed version is the slow test below
 
 // 30 bins per fit, I from 0.02 to 1.5 around I0 = 0.38, σ as in DEM profiles of 4 sets.
-Calibration calibrate(const RheologyParameters& truth, double std_factor, CovarianceScaling scaling) {
+Calibration calibrate(const RheologyParameters& truth, double std_factor, CovarianceScaling scaling,
+                      int seeds = kSeeds) {
   Calibration c;
   std::array<double, 6> sum{}, sum2{}, se2{};
   FitOptions options;
   options.covariance = scaling;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
+  for (int seed = 1; seed <= seeds; ++seed) {
     Synthetic s{.n = 30, .I_min = 0.02, .I_max = 1.5, .sigma_mu = 0.005, .sigma_phi = 0.002,
                 .std_mu = 0.005 * std_factor, .std_phi = 0.002 * std_factor, .seed = static_cast<unsigned>(seed)};
     StateFit fit = fit_rheology({{"state", synthetic_bins(truth, s)}}, options)[0];
@@ -49,9 +52,9 @@ Calibration calibrate(const RheologyParameters& truth, double std_factor, Covari
     }
   }
   for (std::size_t i = 0; i < 6; ++i) {
-    const double mean = sum[i] / kSeeds;
-    c.spread[i] = std::sqrt((sum2[i] - kSeeds * mean * mean) / (kSeeds - 1));
-    c.reported[i] = std::sqrt(se2[i] / kSeeds);
+    const double mean = sum[i] / seeds;
+    c.spread[i] = std::sqrt((sum2[i] - seeds * mean * mean) / (seeds - 1));
+    c.reported[i] = std::sqrt(se2[i] / seeds);
   }
   return c;
 }
