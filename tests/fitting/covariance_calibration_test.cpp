@@ -5,7 +5,8 @@
 // reported standard error within 20 % (the sample std of 100 Gaussian values has a relative
 // standard deviation of 7 %, so 20 % is about 3 of them). With these seeds φ's parameters are
 // covered 90–92 times, inside the band by sampling luck: on 2000 seeds
-// (covariance_calibration_slow_test.cpp) every parameter is covered in 94.3–95.1 % (scaled) and 95.5–96.3 % (absolute) of the fits.
+// (covariance_calibration_slow_test.cpp) every parameter is covered in 94.3–95.1 % (scaled) and
+// 95.5–96.3 % (absolute) of the fits, and spread/stderr is 0.97–1.00.
 //
 // This test decides how the covariance is scaled (rheology_fit.hpp): with the std equal to the
 // true σ, the scaled and the absolute covariance are both calibrated; with the std of the sets
