@@ -71,6 +71,30 @@ TEST(FitCommand, FitsAProfilesFileEndToEnd) {
   EXPECT_EQ(f.ordered_fit.standard_error.size(), 6u);
 }
 
+// Partially ordered bins are not fitted, so perturbing them leaves the fit exact and the check
+// counts them: 20 of the 200 flowing bins with μ 15 % high, 10 of those also with φ 12 % low.
+TEST(FitCommand, CheckCountsPartiallyOrderedBinsOffTheModel) {
+  granflow::testing::ScratchFolder dir;
+  io::Profiles p = testing::synthetic_profiles();
+  int perturbed = 0;
+  for (Eigen::Index i = 3; i < 23 && perturbed < 20; ++i) {  // the z = -2.5 and 2.5 columns are partially ordered
+    for (Eigen::Index k : {2, 7}) {
+      if (perturbed == 20) break;
+      p.mean["mu"](i, k) *= 1.15;
+      if (perturbed % 2 == 0) p.mean["phi"](i, k) *= 0.88;
+      ++perturbed;
+    }
+  }
+  io::write_profiles(dir.file("p.h5"), p);
+  Result r = run("fit " + dir.file("p.h5") + " -o " + dir.file("r.json") + " --check --worst 3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("on 200 flowing bins: within ±10%: mu 90.0%, phi 95.0%, both 90.0%"));
+  // μ_th/μ − 1 = 1/1.15 − 1 = −13.0 %, φ_th/φ − 1 = 1/0.88 − 1 = +13.6 %.
+  EXPECT_THAT(r.output, HasSubstr("-13.0%"));
+  EXPECT_THAT(r.output, HasSubstr("13.6%"));
+  expect_truth(read_rheology_file(dir.file("r.json")), 1e-8);
+}
+
 TEST(FitCommand, SharesI0AndBAndTakesThresholdFlagsAndCsv) {
   granflow::testing::ScratchFolder dir;
   io::write_profiles(dir.file("p.h5"), testing::synthetic_profiles());
