@@ -4,6 +4,9 @@
 // disordered and half ordered; each row is the median over repeated complete fits (input checks,
 // starting values, Ceres solve, covariance) of both states, in thread CPU time (what the fit
 // costs, robust to other jobs on the machine) and wall time; "first" is the row's first fit.
+// The repeated fits depend on the heap's state: glibc returns freed memory to the kernel and
+// page faults it back on the next fit (expensive in a VM), more or less depending on what ran
+// before, so a row can vary by up to 2× with the order of the rows.
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -41,13 +44,14 @@ double thread_cpu_ms() {
 struct Row {
   double cold_cpu_ms;  // the first fit of a row: its memory is fresh from the kernel (page faults)
   double cpu_ms, wall_ms;
-  int iterations;
+  int iterations;  // of the disordered and the ordered fit (the same problem when shared)
+  int ordered_iterations;
   double I0_error;  // standard error of I0 (disordered), to show the fit is real
 };
 
 Row time_fit(const std::vector<FitGroup>& groups, const FitOptions& options) {
   std::vector<double> cpu, wall;
-  StateFit first;
+  StateFit first, second;
   const double cold0 = thread_cpu_ms();
   fit_rheology(groups, options);
   const double cold = thread_cpu_ms() - cold0;
@@ -59,10 +63,12 @@ Row time_fit(const std::vector<FitGroup>& groups, const FitOptions& options) {
     wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     cpu.push_back(thread_cpu_ms() - c0);
     first = fits[0];
+    second = fits[1];
   }
   std::sort(cpu.begin(), cpu.end());
   std::sort(wall.begin(), wall.end());
-  return {cold, cpu[cpu.size() / 2], wall[wall.size() / 2], first.iterations, first.standard_error[2]};
+  return {cold, cpu[cpu.size() / 2], wall[wall.size() / 2], first.iterations, second.iterations,
+          first.standard_error[2]};
 }
 
 }  // namespace
@@ -70,7 +76,7 @@ Row time_fit(const std::vector<FitGroup>& groups, const FitOptions& options) {
 int main() {
   const RheologyParameters dis{0.08, 0.38, 0.73, 0.38, 0.59, 0.18, 1.18}, ord{0.94, 0.33, 0.56, 0.38, 0.67, 0.08, 1.18};
   std::printf("granflow fit_bench: complete fit of both states (checks, start, Ceres, covariance), 1 thread\n");
-  std::printf("%8s  %-20s %13s %9s %9s %5s %10s\n", "bins", "mode", "first cpu ms", "cpu ms", "wall ms", "iter",
+  std::printf("%8s  %-20s %13s %9s %9s %7s %10s\n", "bins", "mode", "first cpu ms", "cpu ms", "wall ms", "iter",
               "stderr I0");
   struct Mode {
     const char* name;
@@ -85,8 +91,8 @@ int main() {
     std::vector<FitGroup> groups = {{"disordered", noisy_bins(dis, n / 2, 1)}, {"ordered", noisy_bins(ord, n / 2, 2)}};
     for (const Mode& m : modes) {
       Row r = time_fit(groups, m.options);
-      std::printf("%8zu  %-20s %13.2f %9.2f %9.2f %5d %10.2e\n", n, m.name, r.cold_cpu_ms, r.cpu_ms, r.wall_ms,
-                  r.iterations, r.I0_error);
+      std::printf("%8zu  %-20s %13.2f %9.2f %9.2f %3d+%-3d %10.2e\n", n, m.name, r.cold_cpu_ms, r.cpu_ms, r.wall_ms,
+                  r.iterations, r.ordered_iterations, r.I0_error);
       std::fflush(stdout);
     }
   }
