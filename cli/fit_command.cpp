@@ -56,7 +56,7 @@ std::string cell(const StateFit& fit, std::size_t i) {
 }
 
 void print_table(const std::vector<StateFit>& fits) {
-  std::printf("\nrheology (the paper's Table I layout; ± one standard error)\n");
+  std::printf("\nrheology (the paper's Table I layout; q6 is the mean q6 of the fitted bins; ± one standard error)\n");
   std::printf("%-11s %-6s", "state", "q6");
   for (Parameter p : kParameters) std::printf(" %-17s", parameter_name(p));
   std::printf(" %7s %7s\n", "n", "rms");
