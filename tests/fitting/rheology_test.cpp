@@ -66,6 +66,27 @@ TEST(RheologyFile, RoundTripKeepsEveryValue) {
   EXPECT_FALSE(g.ordered_fit.n_points.has_value());
 }
 
+TEST(RheologyFile, FitSummaryRoundTripsWithUnavailableCorrelations) {
+  RheologyFile f = read_rheology_file(kTable1);
+  f.ordered_fit.rms_mu = 0.011;
+  f.ordered_fit.rms_phi = 0.004;
+  f.ordered_fit.correlation_parameters = {"mu_s", "mu_m"};
+  f.ordered_fit.correlation = {{1.0, std::nan("")}, {std::nan(""), 1.0}};  // mu_m on its bound
+  f.ordered_fit.at_bound = {"mu_m"};
+  f.ordered_fit.shared = {"I0", "b"};
+  const std::string json = rheology_to_json(f);
+  EXPECT_THAT(json, HasSubstr("null"));
+  RheologyFile g = parse_rheology(json, "round-trip");
+  EXPECT_EQ(*g.ordered_fit.rms_mu, 0.011);
+  EXPECT_EQ(*g.ordered_fit.rms_phi, 0.004);
+  ASSERT_EQ(g.ordered_fit.correlation.size(), 2u);
+  EXPECT_EQ(g.ordered_fit.correlation[0][0], 1.0);
+  EXPECT_TRUE(std::isnan(g.ordered_fit.correlation[0][1]));
+  EXPECT_EQ(g.ordered_fit.at_bound, std::vector<std::string>{"mu_m"});
+  EXPECT_EQ(g.ordered_fit.shared, (std::vector<std::string>{"I0", "b"}));
+  EXPECT_TRUE(g.disordered_fit.correlation.empty());
+}
+
 TEST(RheologyFile, BadInputIsNamed) {
   const std::string ok_ord = R"("ordered": {"q6": 0.94, "mu_s": 0.33, "mu_m": 0.56, "I0": 0.38, "phi_max": 0.67, "a": 0.08, "b": 1.18})";
   EXPECT_EQ(parse_error("{" + ok_ord + "}"), "r.json: missing object \"disordered\"");
