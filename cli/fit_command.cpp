@@ -1,8 +1,6 @@
 // granflow fit PROFILES.h5|DATA.csv... -o RHEOLOGY.json: select the ordered and disordered bins,
 // fit μ(I) and φ(I) to each with Ceres, print the paper's Table I layout with standard errors,
 // write the rheology file; --check compares the fitted q6-weighted model with every flowing bin.
-#include <glog/logging.h>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -111,9 +109,7 @@ void print_check(const ModelCheck& c) {
 }
 
 void run_fit(const FitCommandOptions& options, const Invocation&) {
-  // Ceres reports a rank-deficient covariance through glog on stderr; the fit reports it itself
-  // ("no standard errors: ..."), so the command keeps its output to its own lines.
-  FLAGS_minloglevel = google::GLOG_FATAL;
+  quiet_solver_logging();  // the fit reports a failed covariance itself ("no standard errors: ...")
   FitOptions fit_options;
   fit_options.shared = parse_shared_parameters(options.share);
   fit_options.robust = parse_robust_loss(options.robust);

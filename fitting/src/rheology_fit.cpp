@@ -1,6 +1,7 @@
 #include "granflow/fitting/rheology_fit.hpp"
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
@@ -381,6 +382,8 @@ std::vector<StateFit> fit_rheology(const std::vector<FitGroup>& groups, const Fi
   for (const FitGroup& g : groups) fits.push_back(fit_together({&g}, independent).front());
   return fits;
 }
+
+void quiet_solver_logging() { FLAGS_minloglevel = google::GLOG_FATAL; }
 
 RheologyFile make_rheology_file(const StateFit& disordered, const StateFit& ordered) {
   RheologyFile file;

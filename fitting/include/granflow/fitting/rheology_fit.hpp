@@ -92,6 +92,11 @@ struct StateFit {
 // and an Error (no_solution) if Ceres does not report convergence.
 std::vector<StateFit> fit_rheology(const std::vector<FitGroup>& groups, const FitOptions& options);
 
+// Ceres reports some failures (a rank-deficient covariance) through glog on stderr, while the fit
+// reports them itself (StateFit::covariance_note). A command-line program calls this once so that
+// its output stays its own lines; it sets glog's process-wide minimum level to FATAL.
+void quiet_solver_logging();
+
 // The rheology file of a disordered and an ordered fit.
 RheologyFile make_rheology_file(const StateFit& disordered, const StateFit& ordered);
 
