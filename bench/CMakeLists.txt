@@ -4,3 +4,7 @@ add_custom_target(benchmarks)
 add_executable(coarse_grain_bench coarse_grain_bench.cpp)
 target_link_libraries(coarse_grain_bench PRIVATE granflow_dem benchmark::benchmark)
 add_dependencies(benchmarks coarse_grain_bench)
+
+add_executable(fit_bench fit_bench.cpp)
+target_link_libraries(fit_bench PRIVATE granflow_fitting)
+add_dependencies(benchmarks fit_bench)
