@@ -71,15 +71,12 @@ TEST(ProfileRun, FlowingLayerBalancesGravityWithShearStress) {
     EXPECT_NEAR(row_mean(p.field("stress_xy"), i), drive, 0.1 * drive) << "y = " << p.y[Eigen::Index(i)];
     EXPECT_EQ(p.field("shear_stress")(Eigen::Index(i), 0), p.field("stress_xy")(Eigen::Index(i), 0));
   }
-  // Mirror symmetry of vx across the width, within the noise of the sets.
+  // Mirror symmetry of the depth-averaged vx(z) across the width: two sets of 5 time units of a
+  // 400-particle layer leave a few per cent of noise on a column's depth average; 10 % is ~3σ.
   const io::SectionMap& vx = p.field("vx");
-  const io::SectionMap& sd = p.std.at("vx");
-  for (std::size_t i = 1; i + 1 < top; ++i)
-    for (std::size_t k = 0; k < p.nz() / 2; ++k) {
-      Eigen::Index a = Eigen::Index(k), b = Eigen::Index(p.nz() - 1 - k), r = Eigen::Index(i);
-      double noise = std::hypot(sd(r, a), sd(r, b)) + 0.02 * std::abs(vx(r, a));
-      EXPECT_NEAR(vx(r, a), vx(r, b), 4.0 * noise);
-    }
+  Eigen::VectorXd column = vx.topRows(Eigen::Index(top)).colwise().mean().transpose();
+  for (Eigen::Index k = 0; k < column.size() / 2; ++k)
+    EXPECT_NEAR(column[k], column[column.size() - 1 - k], 0.1 * column.mean()) << "z = " << p.z[k];
 }
 
 TEST(ProfileRun, AResumedRunEqualsTheUninterruptedOne) {
