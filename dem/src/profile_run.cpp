@@ -126,10 +126,10 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
     sim.emplace(Simulation::channel(scene, options.threads));
   }
 
-  auto last_checkpoint = Clock::now();
+  double last_checkpoint = sim->time();
   auto checkpoint = [&](bool now) {
     if (options.checkpoint_path.empty()) return;
-    if (!now && seconds_since(last_checkpoint) < options.checkpoint_interval) return;
+    if (!now && sim->time() - last_checkpoint < options.checkpoint_every - 0.5 * sim->model().dt) return;
     CheckpointExtras extras;
     extras.scene = &scene;
     extras.provenance = &options.provenance;
@@ -141,16 +141,24 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
       };
     }
     write_checkpoint(options.checkpoint_path, *sim, extras);
-    last_checkpoint = Clock::now();
+    last_checkpoint = sim->time();
   };
-  // Advances by duration in chunks (so checkpoints happen between chunks), with the given sampler.
+  // Advances by duration in chunks that end at checkpoint and snapshot times. Sampling is tied to
+  // the global step count, so how a stretch is cut into chunks does not change the samples.
+  auto next_multiple = [&](double every) {
+    return every > 0.0 ? state.tilt_time + every * (std::floor((sim->time() - state.tilt_time) / every + 1e-9) + 1.0)
+                       : INFINITY;
+  };
   auto advance = [&](double duration, const std::string& stage, double sample_interval,
                      const std::function<void(const Simulation&)>& sample) {
-    const double chunk = std::max(10.0 * sample_interval, 1.0);
+    const double half_step = 0.5 * sim->model().dt;
     const double end = sim->time() + duration;
-    while (sim->time() < end - 0.5 * sim->model().dt) {
-      sim->advance(std::min(chunk, end - sim->time()), stage, options.progress, options.progress_interval,
+    while (sim->time() < end - half_step) {
+      const double snapshot_time = options.snapshot ? next_multiple(options.snapshot_every) : INFINITY;
+      const double stop = std::min({end, last_checkpoint + options.checkpoint_every, snapshot_time});
+      sim->advance(std::max(stop - sim->time(), sim->model().dt), stage, options.progress, options.progress_interval,
                    sample_interval, sample);
+      if (std::abs(sim->time() - snapshot_time) < half_step) options.snapshot(*sim);
       checkpoint(false);
     }
   };

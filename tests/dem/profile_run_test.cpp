@@ -89,7 +89,7 @@ TEST(ProfileRun, AResumedRunEqualsTheUninterruptedOne) {
   io::Profiles whole = run_profiles(scene, options);
 
   options.checkpoint_path = dir.file("run.ckpt.h5");
-  options.checkpoint_interval = 0.0;  // after every chunk
+  options.checkpoint_every = 0.3;
   options.progress_interval = 0.0;
   struct Crash {};
   options.progress = [](const Progress& g) {

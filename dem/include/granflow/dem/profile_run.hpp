@@ -9,7 +9,8 @@
 //      windows of set_time, sampling every sample_interval;
 //   4. mean and standard deviation over the sets → io::Profiles.
 // Checkpoints (the whole simulation plus the measurement in progress) are written every
-// checkpoint_interval wall seconds and at every stage end; a resumed run continues exactly.
+// checkpoint_every of simulated time and at every stage end; a resumed run continues exactly
+// (bit-identical with one thread). Snapshots, when asked for, do not change the run.
 #include <functional>
 #include <string>
 
@@ -23,13 +24,16 @@ namespace granflow::dem {
 struct ProfileRunOptions {
   int threads = 1;
   std::string checkpoint_path;           // "" = no checkpoints
-  double checkpoint_interval = 600.0;    // wall seconds
+  double checkpoint_every = 50.0;        // simulated time between checkpoints
   bool resume = false;                   // continue from checkpoint_path
   ProgressCallback progress;
   double progress_interval = 1.0;        // wall seconds
   SteadyStateCriterion steady;
   double observation_interval = 0.5;     // simulated time between steady-state observations
   io::Provenance provenance;             // version and command line of the run
+  // Called every snapshot_every of simulated time after the tilt (0: never).
+  std::function<void(const Simulation&)> snapshot;
+  double snapshot_every = 0.0;
 };
 
 io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& options);
