@@ -19,6 +19,7 @@ struct SoftPacking {
   std::array<double, 3> box{};            // Lx, H, Lz
   std::vector<double> pos;                // 3 per sphere
   std::vector<std::int32_t> pair_i, pair_j;
+  std::vector<double> pair_shift;         // 3 per pair: the periodic image, fixed until a rebuild
   std::vector<double> pos_at_build;
   double skin = 0.3;
 
@@ -57,6 +58,7 @@ struct SoftPacking {
     for (std::size_t i = 0; i < count; ++i) sorted[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell[i])]++)] = static_cast<std::int32_t>(i);
     pair_i.clear();
     pair_j.clear();
+    pair_shift.clear();
     const double cut_sq = cutoff * cutoff;
     for (int cy = 0; cy < n[1]; ++cy)
       for (int cz = 0; cz < n[2]; ++cz)
@@ -78,13 +80,18 @@ struct SoftPacking {
               for (std::int32_t b = start[static_cast<std::size_t>(o)]; b < start[static_cast<std::size_t>(o) + 1]; ++b) {
                 const std::int32_t j = sorted[static_cast<std::size_t>(b)];
                 if (j <= i) continue;
-                double r2 = 0.0;
+                double r2 = 0.0, shift[3];
                 for (int k = 0; k < 3; ++k) {
-                  const double d = minimum_image(pos[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)] -
-                                                     pos[3 * static_cast<std::size_t>(j) + static_cast<std::size_t>(k)], k);
+                  const double raw = pos[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)] -
+                                     pos[3 * static_cast<std::size_t>(j) + static_cast<std::size_t>(k)];
+                  const double d = minimum_image(raw, k);
+                  shift[k] = raw - d;
                   r2 += d * d;
                 }
-                if (r2 < cut_sq) pair_i.push_back(i), pair_j.push_back(j);
+                if (r2 < cut_sq) {
+                  pair_i.push_back(i), pair_j.push_back(j);
+                  pair_shift.insert(pair_shift.end(), shift, shift + 3);
+                }
               }
           }
         }
@@ -111,8 +118,8 @@ struct SoftPacking {
     for (std::size_t p = 0; p < pair_i.size(); ++p) {
       const std::size_t i = static_cast<std::size_t>(pair_i[p]), j = static_cast<std::size_t>(pair_j[p]);
       double d[3], r2 = 0.0;
-      for (int k = 0; k < 3; ++k) {
-        d[k] = minimum_image(pos[3 * i + static_cast<std::size_t>(k)] - pos[3 * j + static_cast<std::size_t>(k)], k);
+      for (std::size_t k = 0; k < 3; ++k) {
+        d[k] = pos[3 * i + k] - pos[3 * j + k] - pair_shift[3 * p + k];
         r2 += d[k] * d[k];
       }
       if (r2 >= 1.0) continue;
@@ -128,9 +135,11 @@ struct SoftPacking {
   }
 };
 
-// FIRE minimisation (Bitzek et al. 2006). Returns the final energy per sphere; `converged` is
-// false if the iteration budget ran out first.
-double minimise(SoftPacking& s, bool& converged) {
+// FIRE minimisation (Bitzek et al. 2006). Returns true if the packing relaxed to zero energy
+// (E/N < 1e-16: no overlaps), false if it is jammed: a finite energy that stopped falling
+// (under 1 % in 2000 iterations), or one still not relaxed after 10⁴ iterations (the slow
+// relaxation within ~0.005 of the jamming point, counted as jammed).
+bool relaxes(SoftPacking& s) {
   const std::size_t n3 = s.pos.size();
   std::vector<double> v(n3, 0.0), f(n3, 0.0);
   const double count = static_cast<double>(s.size());
@@ -138,14 +147,14 @@ double minimise(SoftPacking& s, bool& converged) {
   int steps_since_negative = 0;
   s.build_pairs();
   double energy = s.energy_and_forces(f);
-  for (int iteration = 0; iteration < 40000; ++iteration) {
-    double f_max = 0.0;
-    for (double fi : f) f_max = std::max(f_max, std::fabs(fi));
-    if (energy / count < 1e-16 || f_max < 1e-11) {
-      converged = true;
-      return energy / count;
+  double energy_at_check = energy;
+  for (int iteration = 1; iteration <= 10000; ++iteration) {
+    if (energy / count < 1e-16) return true;
+    if (iteration % 2000 == 0) {
+      if (energy > 0.99 * energy_at_check) return false;
+      energy_at_check = energy;
     }
-    // MD step (semi-implicit Euler, unit mass), then the FIRE velocity mixing.
+    // FIRE: mix the velocity towards the force while the power is positive, else stop.
     double power = 0.0, v_norm = 0.0, f_norm = 0.0;
     for (std::size_t k = 0; k < n3; ++k) {
       power += f[k] * v[k];
@@ -155,7 +164,8 @@ double minimise(SoftPacking& s, bool& converged) {
     v_norm = std::sqrt(v_norm);
     f_norm = std::sqrt(f_norm);
     if (power > 0.0) {
-      for (std::size_t k = 0; k < n3; ++k) v[k] = (1.0 - alpha) * v[k] + alpha * v_norm * f[k] / f_norm;
+      const double mix = f_norm > 0.0 ? alpha * v_norm / f_norm : 0.0;
+      for (std::size_t k = 0; k < n3; ++k) v[k] = (1.0 - alpha) * v[k] + mix * f[k];
       if (++steps_since_negative > 5) {
         dt = std::min(1.1 * dt, 0.2);
         alpha *= 0.99;
@@ -166,6 +176,7 @@ double minimise(SoftPacking& s, bool& converged) {
       dt *= 0.5;
       alpha = 0.1;
     }
+    // Semi-implicit Euler with unit masses.
     for (std::size_t k = 0; k < n3; ++k) {
       v[k] += dt * f[k];
       s.pos[k] += dt * v[k];
@@ -173,8 +184,7 @@ double minimise(SoftPacking& s, bool& converged) {
     if (s.moved_too_far()) s.build_pairs();
     energy = s.energy_and_forces(f);
   }
-  converged = false;
-  return energy / count;
+  return false;
 }
 
 }  // namespace
@@ -196,20 +206,18 @@ BumpyBase make_bumpy_base(double Lx, double Lz, double thickness, double d, std:
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (std::size_t i = 0; i < count; ++i)
     for (std::size_t k = 0; k < 3; ++k) s.pos[3 * i + k] = unit(rng) * s.box[k];
-  bool converged = false;
-  minimise(s, converged);
+  relaxes(s);
 
-  // Compress along y in steps of Δφ; a step that jams is undone and halved.
-  double step = 0.01;
-  while (step > 1e-4) {
+  // Compress along y in steps of Δφ; a step that jams is undone and halved, down to 0.005.
+  double step = 0.02;
+  while (step > 0.004) {
     const std::vector<double> before = s.pos;
     const double height_before = s.box[1];
     const double next_phi = phi + step;
     const double new_height = sphere_volume / (next_phi * lx * lz);
     for (std::size_t i = 0; i < count; ++i) s.pos[3 * i + 1] *= new_height / height_before;
     s.box[1] = new_height;
-    const double energy = minimise(s, converged);
-    if (converged && energy < 1e-16) {
+    if (relaxes(s)) {
       phi = next_phi;
     } else {
       s.pos = before;

@@ -1,1 +1,4 @@
 granflow_test(dem_collision_test SOURCES collision_test.cpp LIBS granflow_dem)
+granflow_test(dem_sliding_test SOURCES sliding_test.cpp LIBS granflow_dem)
+granflow_test(dem_conservation_test SOURCES conservation_test.cpp LIBS granflow_dem)
+granflow_test(dem_bumpy_base_test SOURCES bumpy_base_test.cpp LIBS granflow_dem)

@@ -5,9 +5,10 @@
 // at random in a box that is periodic in all three directions, Lx × H × Lz; soft harmonic
 // overlap energy U = Σ (kn/2) δ²; the box is compressed along y in steps, the energy minimised
 // with FIRE (Bitzek et al. 2006) after each; a step that leaves a residual energy (the packing
-// jammed) is undone and the step halved, until the step in φ is below 1e-4. Without gravity,
-// without friction and without any wall, this gives a random close packing (φ ≈ 0.64 for
-// monodisperse spheres) free of wall-induced layering. A slice of the requested thickness is cut
+// jammed, or relaxes too slowly: within ~0.005 of jamming) is undone and the step halved, down
+// to 0.005. Without gravity, without friction and without any wall, this gives a random close
+// packing (φ ≈ 0.63, within 0.01 below the jamming point φ_J ≈ 0.64 of monodisperse spheres),
+// free of wall-induced layering, with no overlaps. A slice of the requested thickness is cut
 // from it and shifted so that the centres lie in −thickness ≤ y ≤ 0; being periodic in x and z,
 // it tiles the channel's periodic x and reaches both sidewalls without a gap.
 #include <cstdint>
