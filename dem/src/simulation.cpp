@@ -339,7 +339,8 @@ void Simulation::run_steps(std::int64_t n) {
       }
     }
   }
-  time_ += static_cast<double>(n) * dt;
+  // Step by step, so that the time does not depend on how the steps were batched.
+  for (std::int64_t k = 0; k < n; ++k) time_ += dt;
   steps_ += n;
 }
 

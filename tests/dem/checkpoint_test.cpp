@@ -78,10 +78,16 @@ TEST(Checkpoint, RejectsAFileThatIsNotACheckpoint) {
 }
 
 TEST(Determinism, SameSeedSameThreadsSameResult) {
-  for (int threads : {1, 2}) {
-    const Simulation a = flowing(threads), b = flowing(threads);
-    expect_identical(a, b);
-  }
+  // One thread from the scene on.
+  expect_identical(flowing(1), flowing(1));
+  // Two threads over 1500 flowing steps (several rebuilds) from the same state.
+  const Simulation start = flowing(1);
+  Simulation a = start, b = start;
+  a.set_threads(2);
+  b.set_threads(2);
+  a.step(1500);
+  b.step(1500);
+  expect_identical(a, b);
 }
 
 TEST(Determinism, ThreadsAgreeWithOneThreadToRoundOff) {
