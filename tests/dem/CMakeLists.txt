@@ -4,3 +4,5 @@ granflow_test(dem_conservation_test SOURCES conservation_test.cpp LIBS granflow_
 granflow_test(dem_bumpy_base_test SOURCES bumpy_base_test.cpp LIBS granflow_dem)
 granflow_test(dem_channel_test SOURCES channel_test.cpp LIBS granflow_dem)
 granflow_test(dem_checkpoint_test SOURCES checkpoint_test.cpp LIBS granflow_dem)
+granflow_test(dem_command_test SOURCES dem_command_test.cpp LIBS granflow_dem)
+add_dependencies(dem_command_test granflow)
