@@ -9,7 +9,9 @@
 // untilted, tilt to 28° and flow 2 time units (cached as a checkpoint in the working folder).
 //
 // usage: dem_bench [--data3000 FILE] [--data9000 FILE] [--steps 5000] [--warm 500] [--skin 0.2]
-//                  [--threads 1,2] [--own]
+//                  [--threads 1,2] [--sizes 3000,9000] [--own]
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +31,14 @@
 namespace dem = granflow::dem;
 
 namespace {
+
+// CPU time of the whole process (all threads): on a shared machine the wall time of a run
+// depends on the others' load, its CPU time much less.
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -106,6 +116,7 @@ int main(int argc, char** argv) {
   double skin = 0.2;
   bool own = false;
   std::vector<int> thread_counts{1, 2};
+  std::vector<long> sizes{3000, 9000};
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto value = [&]() -> std::string {
@@ -121,6 +132,12 @@ int main(int argc, char** argv) {
     else if (arg == "--warm") warm = std::stol(value());
     else if (arg == "--skin") skin = std::stod(value());
     else if (arg == "--own") own = true;
+    else if (arg == "--sizes") {
+      sizes.clear();
+      std::stringstream s(value());
+      std::string item;
+      while (std::getline(s, item, ',')) sizes.push_back(std::stol(item));
+    }
     else if (arg == "--threads") {
       thread_counts.clear();
       std::stringstream s(value());
@@ -133,9 +150,9 @@ int main(int argc, char** argv) {
   }
   std::printf("granflow DEM throughput, reference channel (Lx 20, Lz 10, beta 28 deg, mu_pw 1e-4), "
               "%ld timed steps after %ld warm-up steps, skin %.2f\n", steps, warm, skin);
-  std::printf("%-7s %-8s %-8s %16s %14s %10s %12s\n", "N", "state", "threads", "particle-steps/s", "per thread",
-              "rebuilds", "pairs/part.");
-  for (long count : {3000L, 9000L}) {
+  std::printf("%-7s %-8s %-8s %16s %14s %16s %10s %12s\n", "N", "state", "threads", "particle-steps/s", "per thread",
+              "per CPU-second", "rebuilds", "pairs/part.");
+  for (long count : sizes) {
     dem::Model model = dem::model_from_scene(reference_scene(count));
     model.gravity = dem::gravity_at_inclination(28.0 * kPi / 180.0);
     model.skin = skin;
@@ -148,12 +165,15 @@ int main(int argc, char** argv) {
       sim.step(warm);
       const std::int64_t builds_before = sim.neighbours().builds;
       const auto t0 = std::chrono::steady_clock::now();
+      const double cpu0 = process_cpu_seconds();
       sim.step(steps);
+      const double cpu = process_cpu_seconds() - cpu0;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double rate = static_cast<double>(steps) * static_cast<double>(sim.particles().size()) / wall;
       const double pairs = static_cast<double>(sim.neighbours().pairs.size()) / static_cast<double>(sim.particles().size());
-      std::printf("%-7zu %-8s %-8d %16.3e %14.3e %10lld %12.2f\n", sim.particles().size(), lammps ? "lammps" : "own",
-                  threads, rate, rate / threads, static_cast<long long>(sim.neighbours().builds - builds_before), pairs);
+      const double cpu_rate = static_cast<double>(steps) * static_cast<double>(sim.particles().size()) / cpu;
+      std::printf("%-7zu %-8s %-8d %16.3e %14.3e %16.3e %10lld %12.2f\n", sim.particles().size(), lammps ? "lammps" : "own",
+                  threads, rate, rate / threads, cpu_rate, static_cast<long long>(sim.neighbours().builds - builds_before), pairs);
       std::fflush(stdout);
     }
   }

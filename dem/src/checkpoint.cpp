@@ -74,9 +74,9 @@ void write_checkpoint(const std::string& path, const Simulation& sim, const Chec
 
     const NeighbourList& n = sim.neighbours();
     std::vector<std::int64_t> pj, pimage, bk, bimage;
-    std::vector<double> pshear, bshear;
+    std::vector<double> pshear, bshear, pmass;
     for (const PairEntry& e : n.pairs) {
-      pj.push_back(e.j), pimage.push_back(e.image);
+      pj.push_back(e.j), pimage.push_back(e.image), pmass.push_back(e.sqrt_m_eff);
       pshear.insert(pshear.end(), e.shear, e.shear + 3);
     }
     for (const BaseEntry& e : n.base_pairs) {
@@ -87,6 +87,7 @@ void write_checkpoint(const std::string& path, const Simulation& sim, const Chec
     out.write("/neighbours/pair_j", pj);
     out.write("/neighbours/pair_image", pimage);
     out.write("/neighbours/pair_shear", pshear, 3);
+    out.write("/neighbours/pair_sqrt_m_eff", pmass);
     out.write("/neighbours/base_offset", widen(n.base_offset));
     out.write("/neighbours/base_k", bk);
     out.write("/neighbours/base_image", bimage);
@@ -142,16 +143,17 @@ LoadedCheckpoint read_checkpoint(const std::string& path, int threads) {
   n.pair_offset = narrow(in.read_integers("/neighbours/pair_offset"));
   const auto pj = in.read_integers("/neighbours/pair_j"), pimage = in.read_integers("/neighbours/pair_image");
   const auto pshear = in.read_doubles("/neighbours/pair_shear");
+  const auto pmass = in.read_doubles("/neighbours/pair_sqrt_m_eff");
   n.base_offset = narrow(in.read_integers("/neighbours/base_offset"));
   const auto bk = in.read_integers("/neighbours/base_k"), bimage = in.read_integers("/neighbours/base_image");
   const auto bshear = in.read_doubles("/neighbours/base_shear");
   if (n.pair_offset.size() != count + 1 || n.base_offset.size() != count + 1 || pimage.size() != pj.size() ||
-      pshear.size() != 3 * pj.size() || bimage.size() != bk.size() || bshear.size() != 3 * bk.size() ||
+      pshear.size() != 3 * pj.size() || pmass.size() != pj.size() || bimage.size() != bk.size() || bshear.size() != 3 * bk.size() ||
       static_cast<std::size_t>(n.pair_offset.back()) != pj.size() ||
       static_cast<std::size_t>(n.base_offset.back()) != bk.size())
     throw Error(path + ": checkpoint neighbour list is inconsistent");
   for (std::size_t a = 0; a < pj.size(); ++a)
-    n.pairs.push_back({static_cast<std::int32_t>(pj[a]), static_cast<std::int32_t>(pimage[a]),
+    n.pairs.push_back({static_cast<std::int32_t>(pj[a]), static_cast<std::int32_t>(pimage[a]), pmass[a],
                        {pshear[3 * a], pshear[3 * a + 1], pshear[3 * a + 2]}});
   for (std::size_t a = 0; a < bk.size(); ++a)
     n.base_pairs.push_back({static_cast<std::int32_t>(bk[a]), static_cast<std::int32_t>(bimage[a]),

@@ -26,7 +26,7 @@ void for_each_contact(const Simulation& sim, const std::function<void(const Cont
   const double Lx = model.length, half_width = 0.5 * model.width, dt = model.dt;
   if (list.pair_offset.size() != s.size() + 1) return;  // never stepped: no list yet
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const double ri = s.radius[i], mi = s.mass[i];
+    const double ri = s.radius[i], sqrt_mi = std::sqrt(s.mass[i]);
     for (std::int32_t a = list.pair_offset[i]; a < list.pair_offset[i + 1]; ++a) {
       const PairEntry& e = list.pairs[static_cast<std::size_t>(a)];
       const std::size_t j = static_cast<std::size_t>(e.j);
@@ -39,7 +39,7 @@ void for_each_contact(const Simulation& sim, const std::function<void(const Cont
       g.wx = ri * s.wx[i] + s.radius[j] * s.wx[j];
       g.wy = ri * s.wy[i] + s.radius[j] * s.wy[j];
       g.wz = ri * s.wz[i] + s.radius[j] * s.wz[j];
-      g.m_eff = mi * s.mass[j] / (mi + s.mass[j]);
+      g.sqrt_m_eff = e.sqrt_m_eff;
       const ContactForce f = evaluate(model.particle_law, g, dt, e.shear);
       visit({static_cast<std::int32_t>(i), PartnerKind::particle, e.j, {f.fx, f.fy, f.fz}, {-g.dx, -g.dy, -g.dz},
              g.radsum - std::sqrt(g.rsq)});
@@ -54,7 +54,7 @@ void for_each_contact(const Simulation& sim, const std::function<void(const Cont
       if (g.rsq >= g.radsum * g.radsum) continue;
       g.vx = s.vx[i], g.vy = s.vy[i], g.vz = s.vz[i];
       g.wx = ri * s.wx[i], g.wy = ri * s.wy[i], g.wz = ri * s.wz[i];
-      g.m_eff = mi;
+      g.sqrt_m_eff = sqrt_mi;
       const ContactForce f = evaluate(model.particle_law, g, dt, e.shear);
       visit({static_cast<std::int32_t>(i), PartnerKind::base, e.k, {f.fx, f.fy, f.fz}, {-g.dx, -g.dy, -g.dz},
              g.radsum - std::sqrt(g.rsq)});
@@ -68,7 +68,7 @@ void for_each_contact(const Simulation& sim, const std::function<void(const Cont
       g.radsum = ri;
       g.vx = s.vx[i], g.vy = s.vy[i], g.vz = s.vz[i];
       g.wx = ri * s.wx[i], g.wy = ri * s.wy[i], g.wz = ri * s.wz[i];
-      g.m_eff = mi;
+      g.sqrt_m_eff = sqrt_mi;
       const std::vector<double>& history = side == 0 ? s.wall_lo_shear : s.wall_hi_shear;
       const ContactForce f = evaluate(model.wall_law, g, dt, history.empty() ? nullptr : &history[3 * i]);
       visit({static_cast<std::int32_t>(i), side == 0 ? PartnerKind::wall_lower : PartnerKind::wall_upper, -1,

@@ -154,7 +154,8 @@ void NeighbourList::build(ParticleState& state, const BumpyBase& base, double Lx
     const double dz = state.z[i] - state.z[static_cast<std::size_t>(j)];
     const double cut = state.radius[i] + state.radius[static_cast<std::size_t>(j)] + skin;
     if (dx * dx + dy * dy + dz * dz >= cut * cut) return;
-    PairEntry e{j, image, {0.0, 0.0, 0.0}};
+    const double mi = state.mass[i], mj = state.mass[static_cast<std::size_t>(j)];
+    PairEntry e{j, image, std::sqrt(mi * mj / (mi + mj)), {0.0, 0.0, 0.0}};
     if (const double* s = old_pair_contacts.find(static_cast<std::int32_t>(i), state.id[static_cast<std::size_t>(j)]))
       e.shear[0] = s[0], e.shear[1] = s[1], e.shear[2] = s[2];
     pairs.push_back(e);

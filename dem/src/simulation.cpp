@@ -101,7 +101,8 @@ void Simulation::rebuild() {
 
 // Contact forces of thread t's particle range into the given arrays (zeroed by the caller).
 template <bool kFriction, bool kWallFriction>
-void Simulation::forces(int t, double* fx, double* fy, double* fz, double* tx, double* ty, double* tz) {
+void Simulation::forces(int t, double* __restrict fx, double* __restrict fy, double* __restrict fz,
+                        double* __restrict tx, double* __restrict ty, double* __restrict tz) {
   const std::int32_t begin = list_.thread_begin[static_cast<std::size_t>(t)];
   const std::int32_t end = list_.thread_begin[static_cast<std::size_t>(t) + 1];
   const double* x = state_.x.data();
@@ -120,11 +121,17 @@ void Simulation::forces(int t, double* fx, double* fy, double* fz, double* tx, d
   const double* qy = state_.qy.data();
   const double* qz = state_.qz.data();
   const double* rad = state_.radius.data();
-  const double* mass = state_.mass.data();
+  const double* mass = state_.mass.data();  // for √m_i against walls and base
   const std::int32_t* offset = list_.pair_offset.data();
   PairEntry* pairs = list_.pairs.data();
   const std::int32_t* base_offset = list_.base_offset.data();
   BaseEntry* base_pairs = list_.base_pairs.data();
+  const double* bx = base_.x.data();
+  const double* by = base_.y.data();
+  const double* bz = base_.z.data();
+  const double base_radius = base_.radius;
+  double* wall_lo = state_.wall_lo_shear.data();
+  double* wall_hi = state_.wall_hi_shear.data();
   const double Lx = model_.length, half_width = 0.5 * model_.width, dt = model_.dt;
   const ContactLaw law = model_.particle_law;
   const ContactLaw wall_law = model_.wall_law;
@@ -132,7 +139,7 @@ void Simulation::forces(int t, double* fx, double* fy, double* fz, double* tx, d
   for (std::int32_t i = begin; i < end; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i];
     const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
-    const double ri = rad[i], mi = mass[i];
+    const double ri = rad[i], sqrt_mi = std::sqrt(mass[i]);
     const double rwx = ri * wx[i], rwy = ri * wy[i], rwz = ri * wz[i];
     const double pxi = px[i], pyi = py[i], pzi = pz[i];
     const double rqx = ri * qx[i], rqy = ri * qy[i], rqz = ri * qz[i];
@@ -167,8 +174,7 @@ void Simulation::forces(int t, double* fx, double* fy, double* fz, double* tx, d
       g.qx = rqx + rj * qx[j];
       g.qy = rqy + rj * qy[j];
       g.qz = rqz + rj * qz[j];
-      const double mj = mass[j];
-      g.m_eff = mi * mj / (mi + mj);
+      g.sqrt_m_eff = e.sqrt_m_eff;
       const ContactForce c = l3_contact_force<kFriction>(law, g, dt, e.shear, true);
       fxi += c.fx, fyi += c.fy, fzi += c.fz;
       fx[j] -= c.fx, fy[j] -= c.fy, fz[j] -= c.fz;
@@ -183,11 +189,11 @@ void Simulation::forces(int t, double* fx, double* fy, double* fz, double* tx, d
       BaseEntry& e = base_pairs[a];
       const std::size_t k = static_cast<std::size_t>(e.k);
       ContactGeometry g;
-      g.dx = xi - base_.x[k] - e.image * Lx;
-      g.dy = yi - base_.y[k];
-      g.dz = zi - base_.z[k];
+      g.dx = xi - bx[k] - e.image * Lx;
+      g.dy = yi - by[k];
+      g.dz = zi - bz[k];
       g.rsq = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
-      g.radsum = ri + base_.radius;
+      g.radsum = ri + base_radius;
       if (g.rsq >= g.radsum * g.radsum) {
         if constexpr (kFriction) e.shear[0] = e.shear[1] = e.shear[2] = 0.0;
         continue;
@@ -196,7 +202,7 @@ void Simulation::forces(int t, double* fx, double* fy, double* fz, double* tx, d
       g.wx = rwx, g.wy = rwy, g.wz = rwz;
       g.px = pxi, g.py = pyi, g.pz = pzi;
       g.qx = rqx, g.qy = rqy, g.qz = rqz;
-      g.m_eff = mi;
+      g.sqrt_m_eff = sqrt_mi;
       const ContactForce c = l3_contact_force<kFriction>(law, g, dt, e.shear, true);
       fxi += c.fx, fyi += c.fy, fzi += c.fz;
       if constexpr (kFriction) txi -= ri * c.tx, tyi -= ri * c.ty, tzi -= ri * c.tz;
@@ -207,7 +213,7 @@ void Simulation::forces(int t, double* fx, double* fy, double* fz, double* tx, d
       const double h = side == 0 ? zi + half_width : half_width - zi;  // distance to the plane
       double* shear = nullptr;
       if constexpr (kWallFriction)
-        shear = (side == 0 ? state_.wall_lo_shear.data() : state_.wall_hi_shear.data()) + 3 * static_cast<std::size_t>(i);
+        shear = (side == 0 ? wall_lo : wall_hi) + 3 * static_cast<std::size_t>(i);
       if (h >= ri) {
         if constexpr (kWallFriction) shear[0] = shear[1] = shear[2] = 0.0;
         continue;
@@ -220,7 +226,7 @@ void Simulation::forces(int t, double* fx, double* fy, double* fz, double* tx, d
       g.wx = rwx, g.wy = rwy, g.wz = rwz;
       g.px = pxi, g.py = pyi, g.pz = pzi;
       g.qx = rqx, g.qy = rqy, g.qz = rqz;
-      g.m_eff = mi;
+      g.sqrt_m_eff = sqrt_mi;
       const ContactForce c = l3_contact_force<kWallFriction>(wall_law, g, dt, shear, true);
       fxi += c.fx, fyi += c.fy, fzi += c.fz;
       if constexpr (kWallFriction) txi -= ri * c.tx, tyi -= ri * c.ty, tzi -= ri * c.tz;
@@ -248,40 +254,61 @@ void Simulation::run_steps(std::int64_t n) {
   const double limit_sq = 0.25 * model_.skin * model_.skin;
   const bool friction = model_.particle_law.mu > 0.0;
   const bool wall_friction = model_.wall_law.mu > 0.0;
-  ParticleState& s = state_;
+  // Raw pointers to the particle arrays (no aliasing between them), re-taken after each
+  // rebuild since sorting reallocates the arrays.
+  struct Arrays {
+    double *__restrict x, *__restrict y, *__restrict z, *__restrict vx, *__restrict vy, *__restrict vz;
+    double *__restrict wx, *__restrict wy, *__restrict wz, *__restrict px, *__restrict py, *__restrict pz;
+    double *__restrict qx, *__restrict qy, *__restrict qz, *__restrict fx, *__restrict fy, *__restrict fz;
+    double *__restrict tx, *__restrict ty, *__restrict tz;
+    const double *__restrict mass, *__restrict inv_mass, *__restrict inv_inertia;
+    const double *__restrict x0, *__restrict y0, *__restrict z0;
+  };
+  auto bind = [this] {
+    ParticleState& p = state_;
+    return Arrays{p.x.data(),  p.y.data(),  p.z.data(),  p.vx.data(), p.vy.data(), p.vz.data(), p.wx.data(),
+                  p.wy.data(), p.wz.data(), p.px.data(), p.py.data(), p.pz.data(), p.qx.data(), p.qy.data(),
+                  p.qz.data(), p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data(),
+                  p.mass.data(), p.inv_mass.data(), p.inv_inertia.data(), list_.x0.data(), list_.y0.data(),
+                  list_.z0.data()};
+  };
 
 #pragma omp parallel num_threads(threads_)
   {
+    Arrays s = bind();
     const int t = omp_get_thread_num();
     const int team = omp_get_num_threads();
     // This thread's static range, for integration and the reduction of the force buffers.
     const std::size_t begin = count * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
     const std::size_t end = count * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(team);
+    // First half kick and drift of particle i: v += ½dt F/m, ω += ½dt τ/I, x += dt v, and the
+    // end-of-step prediction for the dashpots v* = v(t+dt/2) + ½dt F(t)/m; returns |x − x0|².
+    auto kick_and_drift = [&](std::size_t i) {
+      const double a = half_dt * s.inv_mass[i];
+      s.vx[i] += a * s.fx[i];
+      s.vy[i] += a * s.fy[i];
+      s.vz[i] += a * s.fz[i];
+      const double b = half_dt * s.inv_inertia[i];
+      s.wx[i] += b * s.tx[i];
+      s.wy[i] += b * s.ty[i];
+      s.wz[i] += b * s.tz[i];
+      s.x[i] += dt * s.vx[i];
+      s.y[i] += dt * s.vy[i];
+      s.z[i] += dt * s.vz[i];
+      s.px[i] = s.vx[i] + a * s.fx[i];
+      s.py[i] = s.vy[i] + a * s.fy[i];
+      s.pz[i] = s.vz[i] + a * s.fz[i];
+      s.qx[i] = s.wx[i] + b * s.tx[i];
+      s.qy[i] = s.wy[i] + b * s.ty[i];
+      s.qz[i] = s.wz[i] + b * s.tz[i];
+      const double ex = s.x[i] - s.x0[i], ey = s.y[i] - s.y0[i], ez = s.z[i] - s.z0[i];
+      return ex * ex + ey * ey + ez * ez;
+    };
+    // The first step's kick; later ones are fused with the previous step's second kick below
+    // (the same operations in the same order, so batching never changes a result).
+    double max_sq = 0.0;
+    for (std::size_t i = begin; i < end; ++i) max_sq = std::max(max_sq, kick_and_drift(i));
     for (std::int64_t step_index = 0; step_index < n; ++step_index) {
-      // First half kick and drift: v += ½dt F/m, ω += ½dt τ/I, x += dt v.
-      double max_sq = 0.0;
-      for (std::size_t i = begin; i < end; ++i) {
-        const double a = half_dt * s.inv_mass[i];
-        s.vx[i] += a * s.fx[i];
-        s.vy[i] += a * s.fy[i];
-        s.vz[i] += a * s.fz[i];
-        const double b = half_dt * s.inv_inertia[i];
-        s.wx[i] += b * s.tx[i];
-        s.wy[i] += b * s.ty[i];
-        s.wz[i] += b * s.tz[i];
-        s.x[i] += dt * s.vx[i];
-        s.y[i] += dt * s.vy[i];
-        s.z[i] += dt * s.vz[i];
-        // End-of-step prediction for the dashpots: v* = v(t+dt/2) + (dt/2) F(t)/m.
-        s.px[i] = s.vx[i] + a * s.fx[i];
-        s.py[i] = s.vy[i] + a * s.fy[i];
-        s.pz[i] = s.vz[i] + a * s.fz[i];
-        s.qx[i] = s.wx[i] + b * s.tx[i];
-        s.qy[i] = s.wy[i] + b * s.ty[i];
-        s.qz[i] = s.wz[i] + b * s.tz[i];
-        const double ex = s.x[i] - list_.x0[i], ey = s.y[i] - list_.y0[i], ez = s.z[i] - list_.z0[i];
-        max_sq = std::max(max_sq, ex * ex + ey * ey + ez * ez);
-      }
       max_displacement_sq_[static_cast<std::size_t>(t)] = max_sq;
 #pragma omp barrier
       bool rebuild_now = false;
@@ -289,17 +316,18 @@ void Simulation::run_steps(std::int64_t n) {
       if (rebuild_now) {
 #pragma omp single
         rebuild();
+        s = bind();
       }
       // Contact forces into this thread's buffer (one thread: the particle arrays themselves).
       // A buffer is zeroed only after the barrier above, so every thread has finished reading
       // it in the previous step's reduction.
       double* b = team == 1 ? nullptr : buffers_[static_cast<std::size_t>(t)].data();
-      double* fx = team == 1 ? s.fx.data() : b;
-      double* fy = team == 1 ? s.fy.data() : b + count;
-      double* fz = team == 1 ? s.fz.data() : b + 2 * count;
-      double* tx = team == 1 ? s.tx.data() : b + 3 * count;
-      double* ty = team == 1 ? s.ty.data() : b + 4 * count;
-      double* tz = team == 1 ? s.tz.data() : b + 5 * count;
+      double* fx = team == 1 ? s.fx : b;
+      double* fy = team == 1 ? s.fy : b + count;
+      double* fz = team == 1 ? s.fz : b + 2 * count;
+      double* tx = team == 1 ? s.tx : b + 3 * count;
+      double* ty = team == 1 ? s.ty : b + 4 * count;
+      double* tz = team == 1 ? s.tz : b + 5 * count;
       std::fill(fx, fx + count, 0.0), std::fill(fy, fy + count, 0.0), std::fill(fz, fz + count, 0.0);
       std::fill(tx, tx + count, 0.0), std::fill(ty, ty + count, 0.0), std::fill(tz, tz + count, 0.0);
       if (friction) {
@@ -312,7 +340,10 @@ void Simulation::run_steps(std::int64_t n) {
       if (team > 1) {
 #pragma omp barrier
       }
-      // Sum the buffers in thread order, add gravity, second half kick.
+      // Sum the buffers in thread order, add gravity, second half kick (and the next step's
+      // first kick and drift).
+      const bool more = step_index + 1 < n;
+      double next_max_sq = 0.0;
       for (std::size_t i = begin; i < end; ++i) {
         double sfx, sfy, sfz, stx, sty, stz;
         if (team == 1) {
@@ -336,7 +367,9 @@ void Simulation::run_steps(std::int64_t n) {
         s.wx[i] += bi * stx;
         s.wy[i] += bi * sty;
         s.wz[i] += bi * stz;
+        if (more) next_max_sq = std::max(next_max_sq, kick_and_drift(i));
       }
+      max_sq = next_max_sq;
     }
   }
   // Step by step, so that the time does not depend on how the steps were batched.

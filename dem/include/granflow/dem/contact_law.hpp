@@ -71,7 +71,7 @@ struct ContactGeometry {
   double wx, wy, wz;      // r_i ω_i + r_j ω_j at mid-step (lever-arm-weighted angular velocities)
   double px, py, pz;      // v_i − v_j predicted at the end of the step (for the dashpots)
   double qx, qy, qz;      // r_i ω_i + r_j ω_j predicted at the end of the step
-  double m_eff;           // effective mass
+  double sqrt_m_eff;      // √m_eff, m_eff the effective mass
 };
 
 // The force on i (f) and n × F_t (t): the torque on i is −r_i (n × F_t), on j −r_j (n × F_t).
@@ -93,7 +93,7 @@ inline ContactForce l3_contact_force(const ContactLaw& law, const ContactGeometr
   const double nx = g.dx * rinv, ny = g.dy * rinv, nz = g.dz * rinv;
   // Normal relative velocity (v·n) n: negative v·n means approaching.
   const double vn = g.px * nx + g.py * ny + g.pz * nz;
-  const double c_n = law.damping_factor * std::sqrt(law.kn * g.m_eff);  // γn m_eff
+  const double c_n = law.damping_factor * std::sqrt(law.kn) * g.sqrt_m_eff;  // γn m_eff = a_n √(kn m_eff)
   // F_n = kn δ n − γn m_eff (v·n) n
   const double fn = law.kn * (g.radsum - r) - c_n * vn;
   ContactForce out{fn * nx, fn * ny, fn * nz, 0.0, 0.0, 0.0};

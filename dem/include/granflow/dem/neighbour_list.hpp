@@ -15,11 +15,13 @@
 namespace granflow::dem {
 
 // A neighbour j of particle i (j > i in the half list): x_i − x_j − image·Lx is their separation
-// for the list's lifetime. shear is the tangential history Δs of i against j; all zero when the
-// pair is not touching.
+// for the list's lifetime. sqrt_m_eff = √(m_i m_j/(m_i + m_j)) saves the hot loop a division
+// and a square root (the dashpot is a_n √kn · sqrt_m_eff). shear is the tangential history Δs
+// of i against j; all zero when the pair is not touching.
 struct PairEntry {
   std::int32_t j;
   std::int32_t image;
+  double sqrt_m_eff;
   double shear[3];
 };
 

@@ -111,7 +111,8 @@ class Simulation {
   void run_steps(std::int64_t n);
   void rebuild();
   template <bool kFriction, bool kWallFriction>
-  void forces(int t, double* fx, double* fy, double* fz, double* tx, double* ty, double* tz);
+  void forces(int t, double* __restrict fx, double* __restrict fy, double* __restrict fz, double* __restrict tx,
+              double* __restrict ty, double* __restrict tz);
   void reduce_and_kick(int t, std::size_t begin, std::size_t end);
 
   Model model_;
