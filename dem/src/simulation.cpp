@@ -283,6 +283,8 @@ void Simulation::run_steps(std::int64_t n) {
     const std::size_t end = count * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(team);
     // First half kick and drift of particle i: v += ½dt F/m, ω += ½dt τ/I, x += dt v, and the
     // end-of-step prediction for the dashpots v* = v(t+dt/2) + ½dt F(t)/m; returns |x − x0|².
+    // With one thread the forces accumulate in the particle arrays, zeroed here once read.
+    const bool single = team == 1;
     auto kick_and_drift = [&](std::size_t i) {
       const double a = half_dt * s.inv_mass[i];
       s.vx[i] += a * s.fx[i];
@@ -301,6 +303,7 @@ void Simulation::run_steps(std::int64_t n) {
       s.qx[i] = s.wx[i] + b * s.tx[i];
       s.qy[i] = s.wy[i] + b * s.ty[i];
       s.qz[i] = s.wz[i] + b * s.tz[i];
+      if (single) s.fx[i] = s.fy[i] = s.fz[i] = s.tx[i] = s.ty[i] = s.tz[i] = 0.0;  // ready to accumulate
       const double ex = s.x[i] - s.x0[i], ey = s.y[i] - s.y0[i], ez = s.z[i] - s.z0[i];
       return ex * ex + ey * ey + ez * ez;
     };
@@ -328,8 +331,10 @@ void Simulation::run_steps(std::int64_t n) {
       double* tx = team == 1 ? s.tx : b + 3 * count;
       double* ty = team == 1 ? s.ty : b + 4 * count;
       double* tz = team == 1 ? s.tz : b + 5 * count;
-      std::fill(fx, fx + count, 0.0), std::fill(fy, fy + count, 0.0), std::fill(fz, fz + count, 0.0);
-      std::fill(tx, tx + count, 0.0), std::fill(ty, ty + count, 0.0), std::fill(tz, tz + count, 0.0);
+      if (!single) {
+        std::fill(fx, fx + count, 0.0), std::fill(fy, fy + count, 0.0), std::fill(fz, fz + count, 0.0);
+        std::fill(tx, tx + count, 0.0), std::fill(ty, ty + count, 0.0), std::fill(tz, tz + count, 0.0);
+      }
       if (friction) {
         if (wall_friction) forces<true, true>(t, fx, fy, fz, tx, ty, tz);
         else forces<true, false>(t, fx, fy, fz, tx, ty, tz);
