@@ -331,9 +331,11 @@ void Simulation::run_steps(std::int64_t n) {
       double* tx = team == 1 ? s.tx : b + 3 * count;
       double* ty = team == 1 ? s.ty : b + 4 * count;
       double* tz = team == 1 ? s.tz : b + 5 * count;
-      if (!single) {
-        std::fill(fx, fx + count, 0.0), std::fill(fy, fy + count, 0.0), std::fill(fz, fz + count, 0.0);
-        std::fill(tx, tx + count, 0.0), std::fill(ty, ty + count, 0.0), std::fill(tz, tz + count, 0.0);
+      if (!single) {  // only the part of the buffer this thread writes
+        const std::size_t lo = static_cast<std::size_t>(list_.thread_begin[static_cast<std::size_t>(t)]);
+        const std::size_t hi = static_cast<std::size_t>(list_.thread_write_end[static_cast<std::size_t>(t)]);
+        std::fill(fx + lo, fx + hi, 0.0), std::fill(fy + lo, fy + hi, 0.0), std::fill(fz + lo, fz + hi, 0.0);
+        std::fill(tx + lo, tx + hi, 0.0), std::fill(ty + lo, ty + hi, 0.0), std::fill(tz + lo, tz + hi, 0.0);
       }
       if (friction) {
         if (wall_friction) forces<true, true>(t, fx, fy, fz, tx, ty, tz);
@@ -356,7 +358,10 @@ void Simulation::run_steps(std::int64_t n) {
         } else {
           sfx = sfy = sfz = stx = sty = stz = 0.0;
           for (int u = 0; u < team; ++u) {
-            const double* bu = buffers_[static_cast<std::size_t>(u)].data();
+            const auto uu = static_cast<std::size_t>(u);
+            if (static_cast<std::int32_t>(i) < list_.thread_begin[uu] || static_cast<std::int32_t>(i) >= list_.thread_write_end[uu])
+              continue;  // thread u wrote nothing here
+            const double* bu = buffers_[uu].data();
             sfx += bu[i], sfy += bu[count + i], sfz += bu[2 * count + i];
             stx += bu[3 * count + i], sty += bu[4 * count + i], stz += bu[5 * count + i];
           }
