@@ -154,7 +154,8 @@ void NeighbourList::build(ParticleState& state, const BumpyBase& base, double Lx
     const double dz = state.z[i] - state.z[static_cast<std::size_t>(j)];
     const double cut = state.radius[i] + state.radius[static_cast<std::size_t>(j)] + skin;
     if (dx * dx + dy * dy + dz * dz >= cut * cut) return;
-    PairEntry e{j, image, {0.0, 0.0, 0.0}};
+    const double mi = state.mass[i], mj = state.mass[static_cast<std::size_t>(j)];
+    PairEntry e{j, image, std::sqrt(mi * mj / (mi + mj)), {0.0, 0.0, 0.0}};
     if (const double* s = old_pair_contacts.find(static_cast<std::int32_t>(i), state.id[static_cast<std::size_t>(j)]))
       e.shear[0] = s[0], e.shear[1] = s[1], e.shear[2] = s[2];
     pairs.push_back(e);
@@ -239,6 +240,16 @@ void NeighbourList::build(ParticleState& state, const BumpyBase& base, double Lx
   for (std::size_t i = 0; i < n && t < t_count; ++i) {
     const double work = static_cast<double>(i + static_cast<std::size_t>(pair_offset[i]) + static_cast<std::size_t>(base_offset[i]));
     while (t < t_count && work >= total * t / t_count) thread_begin[static_cast<std::size_t>(t++)] = static_cast<std::int32_t>(i);
+  }
+
+  thread_write_end.assign(static_cast<std::size_t>(t_count), 0);
+  for (int u = 0; u < t_count; ++u) {
+    const std::size_t lo = static_cast<std::size_t>(thread_begin[static_cast<std::size_t>(u)]);
+    const std::size_t hi = static_cast<std::size_t>(thread_begin[static_cast<std::size_t>(u) + 1]);
+    std::int32_t write_end = static_cast<std::int32_t>(hi);
+    for (std::int32_t a = pair_offset[lo]; a < pair_offset[hi]; ++a)
+      write_end = std::max(write_end, pairs[static_cast<std::size_t>(a)].j + 1);
+    thread_write_end[static_cast<std::size_t>(u)] = write_end;
   }
 
   // 9. Reference positions for the displacement test.

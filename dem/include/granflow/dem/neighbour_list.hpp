@@ -15,11 +15,13 @@
 namespace granflow::dem {
 
 // A neighbour j of particle i (j > i in the half list): x_i − x_j − image·Lx is their separation
-// for the list's lifetime. shear is the tangential history Δs of i against j; all zero when the
-// pair is not touching.
+// for the list's lifetime. sqrt_m_eff = √(m_i m_j/(m_i + m_j)) saves the hot loop a division
+// and a square root (the dashpot is a_n √kn · sqrt_m_eff). shear is the tangential history Δs
+// of i against j; all zero when the pair is not touching.
 struct PairEntry {
   std::int32_t j;
   std::int32_t image;
+  double sqrt_m_eff;
   double shear[3];
 };
 
@@ -43,6 +45,9 @@ class NeighbourList {
   std::vector<BaseEntry> base_pairs;
   // Particle ranges with equal work, one per thread: [thread_begin[t], thread_begin[t+1]).
   std::vector<std::int32_t> thread_begin;
+  // The particles thread t's forces touch: [thread_begin[t], thread_write_end[t]) (in cell
+  // order a partner j is always above i, and within about one layer of cells).
+  std::vector<std::int32_t> thread_write_end;
   // Positions at the rebuild, for the displacement test.
   std::vector<double> x0, y0, z0;
   double skin = 0.0;
