@@ -121,18 +121,6 @@ void add_groups(GnuplotFigure& fig, const std::vector<RheologyPoint>& points, do
 
 }  // namespace
 
-std::vector<RheologyPoint> rheology_points(const std::vector<io::Profiles>& runs) {
-  std::vector<RheologyPoint> points;
-  for (const io::Profiles& p : runs) {
-    const auto &I = p.field("inertial_number"), &mu = p.field("mu"), &phi = p.field("phi"), &q6 = p.field("q6");
-    for (Eigen::Index i = 0; i < I.rows(); ++i)
-      for (Eigen::Index k = 0; k < I.cols(); ++k)
-        if (I(i, k) > 0 && mu(i, k) > 0 && phi(i, k) > 0 && std::isfinite(q6(i, k)))
-          points.push_back({I(i, k), mu(i, k), phi(i, k), q6(i, k)});
-  }
-  return points;
-}
-
 std::string rheology_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,
                             double disordered_below, double ordered_above, const std::string& folder) {
   GnuplotFigure fig(1100, 450);

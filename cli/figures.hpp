@@ -26,9 +26,6 @@ struct RheologyPoint {
 };
 
 std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, const std::string& folder);
-// Every bin of the profiles with finite, positive I, μ, φ and a q6.
-std::vector<RheologyPoint> rheology_points(const std::vector<io::Profiles>& runs);
-
 std::string cross_section_figure(const ProfileRun& run, const std::string& folder, const std::string& name);
 std::string rheology_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,
                             double disordered_below, double ordered_above, const std::string& folder);

@@ -6,6 +6,8 @@
 
 #include "commands.hpp"
 #include "figures.hpp"
+#include "granflow/fitting/bin_selection.hpp"
+#include "granflow/fitting/fit_data.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
 
@@ -72,15 +74,24 @@ void add_plot_command(CLI::App& app, const Invocation&) {
               << "\n";
   });
   CLI::App* rheology = plot->add_subcommand("rheology", "mu-I and phi-I with the fits, and predicted against measured (Figs. 5, 6)");
-  rheology->add_option("profiles", o->profiles, "Profiles files (HDF5)")->required();
+  rheology->add_option("profiles", o->profiles, "Profiles files (HDF5) or CSV files, as for granflow fit")->required();
   rheology->add_option("--rheology", o->rheology, "Rheology file (JSON)")->required();
   rheology->add_option("--disordered-below", o->disordered_below, "q6 threshold of the disordered bins")->capture_default_str();
   rheology->add_option("--ordered-above", o->ordered_above, "q6 threshold of the ordered bins")->capture_default_str();
   common(rheology);
   rheology->callback([o] {
-    auto runs = read_all(o->profiles);
+    // The flowing bins exactly as granflow fit selects them (its default rules).
+    fitting::SelectionRules rules;
+    rules.disordered_q6_max = o->disordered_below;
+    rules.ordered_q6_min = o->ordered_above;
+    fitting::FitData bins;
+    for (const auto& path : o->profiles) {
+      fitting::FitData more = fitting::read_fit_data(path);
+      bins.insert(bins.end(), more.begin(), more.end());
+    }
+    std::vector<RheologyPoint> points;
+    for (const fitting::FitBin& b : fitting::select_bins(bins, rules).flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
     fitting::RheologyFile r = fitting::read_rheology_file(o->rheology);
-    auto points = rheology_points(runs);
     std::cout << rheology_figure(points, r.rheology, o->disordered_below, o->ordered_above, o->folder) << "\n"
               << parity_figure(points, r.rheology, o->disordered_below, o->ordered_above, o->folder) << "\n";
   });
