@@ -1,25 +1,24 @@
-// granflow dem SCENE.toml -o OUT.h5: simulate the channel scene with DEM.
+// granflow dem SCENE.toml -o PROFILES.h5: simulate the channel scene with DEM and write its
+// coarse-grained cross-section profiles (dem/profile_run.hpp has the stages).
 //
-// Stages: build the scene (bumpy base, N particles) from its seed; settle untilted; tilt to β;
-// flow for settle_time + sets·set_time, checkpointing every --checkpoint-every time units to
-// OUT.h5.checkpoint.h5 (resume with --resume); write the final state to OUT.h5 atomically,
-// with /scene and /provenance. (Until the measurement issue lands, OUT.h5 is the final state
-// in the checkpoint format; the coarse-grained profiles will replace it.)
+// Checkpoints go to PROFILES.h5.checkpoint.h5 every --checkpoint-every time units and at every
+// stage end; --resume continues from there exactly. --snapshots EVERY appends LAMMPS dump frames
+// to PROFILES.h5.snapshots.dump. On a terminal a status line shows the stage, simulated time,
+// particle-steps/s, ETA, kinetic energy and flow rate; otherwise only a summary line is printed.
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <optional>
 #include <string>
 
 #include "commands.hpp"
 #include "granflow/dem/checkpoint.hpp"
-#include "granflow/dem/settling.hpp"
-#include "granflow/dem/simulation.hpp"
+#include "granflow/dem/profile_run.hpp"
 #include "granflow/dem/snapshot.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/profiles_file.hpp"
 #include "granflow/io/provenance.hpp"
 #include "granflow/io/scene.hpp"
 
@@ -46,19 +45,17 @@ std::string duration_text(double seconds) {
 }
 
 // One self-overwriting status line on a terminal; nothing otherwise.
-dem::ProgressCallback terminal_progress(double total_end_time) {
+dem::ProgressCallback terminal_progress() {
   if (!isatty(STDERR_FILENO)) return {};
-  return [total_end_time](const dem::Progress& p) {
-    std::fprintf(stderr, "\r%-9s t = %.1f / %.1f  %.3g particle-steps/s  ETA %s  KE %.4g  Q %.4g   ", p.stage.c_str(),
-                 p.time, p.stage == "flowing" ? total_end_time : p.end_time, p.particle_steps_per_second,
-                 duration_text(p.eta_seconds).c_str(), p.kinetic_energy, p.flow_rate);
+  return [](const dem::Progress& p) {
+    std::fprintf(stderr, "\r%-16s t = %.1f / %.1f  %.3g particle-steps/s  ETA %s  KE %.4g  Q %.4g   ", p.stage.c_str(),
+                 p.time, p.end_time, p.particle_steps_per_second, duration_text(p.eta_seconds).c_str(), p.kinetic_energy,
+                 p.flow_rate);
     std::fflush(stderr);
   };
 }
 
 void run_dem(const DemOptions& options, const Invocation& invocation) {
-  using Clock = std::chrono::steady_clock;
-  const auto wall_start = Clock::now();
   const io::Scene scene = io::read_scene_file(options.scene_path);
   if (!(options.checkpoint_every > 0.0))
     throw Error("dem: --checkpoint-every must be positive (got " + std::to_string(options.checkpoint_every) + ")");
@@ -67,60 +64,39 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
   const std::filesystem::path output(options.output_path);
   if (!output.parent_path().empty() && !std::filesystem::is_directory(output.parent_path()))
     throw Error(options.output_path + ": the output folder does not exist");
-  const std::string checkpoint_path = options.output_path + ".checkpoint.h5";
+
+  dem::ProfileRunOptions run;
+  run.threads = options.threads;
+  run.checkpoint_path = options.output_path + ".checkpoint.h5";
+  run.checkpoint_every = options.checkpoint_every;
+  run.resume = options.resume;
+  run.progress = terminal_progress();
+  run.provenance = io::make_provenance(invocation.argc, invocation.argv);
   const std::string snapshot_path = options.output_path + ".snapshots.dump";
-  const double beta = io::inclination_rad(scene.channel);
-  const double flow_duration = scene.run.settle_time + static_cast<double>(scene.run.sets) * scene.run.set_time;
-
-  std::optional<dem::Simulation> sim;
-  double flow_start = 0.0;
+  if (options.snapshot_every > 0.0) {
+    run.snapshot_every = options.snapshot_every;
+    run.snapshot = [snapshot_path](const dem::Simulation& s) { dem::append_snapshot(snapshot_path, s); };
+  }
   if (options.resume) {
-    if (!std::filesystem::exists(checkpoint_path))
-      throw Error(checkpoint_path + ": no checkpoint to resume from");
-    dem::LoadedCheckpoint loaded = dem::read_checkpoint(checkpoint_path, options.threads);
+    if (!std::filesystem::exists(run.checkpoint_path))
+      throw Error(run.checkpoint_path + ": no checkpoint to resume from");
+    dem::LoadedCheckpoint loaded = dem::read_checkpoint(run.checkpoint_path, 1);
     if (!loaded.scene || io::scene_to_toml(*loaded.scene) != io::scene_to_toml(scene))
-      throw Error(checkpoint_path + ": the checkpoint is of a different scene than " + options.scene_path);
-    if (!loaded.labels.count("flow_start_time")) throw Error(checkpoint_path + ": the checkpoint has no flow start time");
-    flow_start = std::stod(loaded.labels.at("flow_start_time"));
-    sim.emplace(std::move(loaded.simulation));
-  } else {
-    sim.emplace(dem::Simulation::channel(scene, options.threads));
-    dem::settle_untilted(*sim, {}, terminal_progress(0.0));
-    sim->set_gravity(dem::gravity_at_inclination(beta));
-    flow_start = sim->time();
+      throw Error(run.checkpoint_path + ": the checkpoint is of a different scene than " + options.scene_path);
   }
-  const double end_time = flow_start + flow_duration;
-  dem::CheckpointExtras extras;
-  extras.scene = &scene;
-  char exact[64];  // the start time with full precision
-  std::snprintf(exact, sizeof exact, "%.17g", flow_start);
-  extras.labels = {{"stage", "flowing"}, {"flow_start_time", exact}};
 
-  const auto progress = terminal_progress(end_time);
-  auto snapshot = [&](const dem::Simulation& s) { dem::append_snapshot(snapshot_path, s); };
-  const auto flow_wall_start = Clock::now();
-  const std::int64_t flow_steps_start = sim->step_count();
-  while (sim->time() < end_time - 0.5 * sim->model().dt) {
-    const double chunk = std::min(options.checkpoint_every, end_time - sim->time());
-    sim->advance(chunk, "flowing", progress, 1.0, options.snapshot_every,
-                 options.snapshot_every > 0.0 ? std::function<void(const dem::Simulation&)>(snapshot) : nullptr);
-    dem::write_checkpoint(checkpoint_path, *sim, extras);
-  }
-  const double flow_wall = std::chrono::duration<double>(Clock::now() - flow_wall_start).count();
-  if (progress) std::fprintf(stderr, "\n");
-
-  io::Provenance provenance = io::make_provenance(invocation.argc, invocation.argv);
-  provenance.threads = sim->threads();
-  provenance.particle_steps_per_second =
-      flow_wall > 0.0 ? static_cast<double>(sim->step_count() - flow_steps_start) * static_cast<double>(sim->particles().size()) / flow_wall : 0.0;
-  provenance.wall_time_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  extras.provenance = &provenance;
-  dem::write_checkpoint(options.output_path, *sim, extras);
-  std::printf("granflow dem: wrote %s: %zu particles on a %zu-sphere base (bed phi %.3f), t = %.2f, "
+  io::Profiles profiles = dem::run_profiles(scene, run);
+  if (run.progress) std::fprintf(stderr, "\n");
+  io::write_profiles(options.output_path, profiles);
+  const bool steady = profiles.measurement_notes.at("steady_state") == "reached";
+  std::printf("granflow dem: wrote %s: %lld particles, %zu x %zu bins, %lld sets of %g; steady state %s; "
               "%.3g particle-steps/s on %d thread%s, wall time %s\n",
-              options.output_path.c_str(), sim->particles().size(), sim->base().size(), sim->base().bed_packing_fraction,
-              sim->time(), provenance.particle_steps_per_second, sim->threads(), sim->threads() == 1 ? "" : "s",
-              duration_text(provenance.wall_time_seconds).c_str());
+              options.output_path.c_str(), static_cast<long long>(scene.particles.count), profiles.ny(), profiles.nz(),
+              static_cast<long long>(scene.run.sets), scene.run.set_time,
+              steady ? ("reached " + std::to_string(profiles.measurement.at("steady_state_time")) + " after the tilt").c_str()
+                     : "NOT reached (averages of a transient)",
+              profiles.provenance.particle_steps_per_second, profiles.provenance.threads,
+              profiles.provenance.threads == 1 ? "" : "s", duration_text(profiles.provenance.wall_time_seconds).c_str());
 }
 
 }  // namespace
@@ -134,8 +110,8 @@ void add_dem_command(CLI::App& app, const Invocation& invocation) {
   dem->add_flag("--resume", options->resume, "Resume from the checkpoint beside the output (OUTPUT.checkpoint.h5)");
   dem->add_option("--snapshots", options->snapshot_every,
                   "Append a particle snapshot (LAMMPS text dump, OUTPUT.snapshots.dump) every this many time units");
-  dem->add_option("--checkpoint-every", options->checkpoint_every,
-                  "Simulated time between checkpoints (default 50)");
+  dem->add_option("--checkpoint-every", options->checkpoint_every, "Simulated time between checkpoints")
+      ->capture_default_str();
   dem->callback([options, invocation] { run_dem(*options, invocation); });
 }
 

@@ -12,6 +12,7 @@
 #include "../io/test_files.hpp"
 #include "granflow/dem/checkpoint.hpp"
 #include "granflow/io/hdf5_file.hpp"
+#include "granflow/io/profiles_file.hpp"
 #include "granflow/io/standard_groups.hpp"
 
 namespace granflow::dem {
@@ -38,11 +39,12 @@ Result granflow(const std::string& arguments) {
 std::string small_scene(const ::granflow::testing::ScratchFolder& folder) {
   const std::string path = folder.file("scene.toml");
   std::ofstream(path) << "[channel]\nlength = 8.0\nwidth = 5.0\n[particles]\ncount = 120\n"
-                         "[run]\nsettle_time = 0.5\nsets = 1\nset_time = 0.5\n";
+                         "[run]\nsettle_time = 0.5\nmax_steady_wait = 0.5\nsets = 2\nset_time = 0.5\nsample_interval = 0.1\n"
+                         "[measure]\nq6_cutoff = 1.4\n";
   return path;
 }
 
-TEST(DemCommand, WritesTheFinalStateWithProvenanceAndResumes) {
+TEST(DemCommand, WritesProfilesWithProvenanceAndResumes) {
   ::granflow::testing::ScratchFolder folder;
   const std::string scene = small_scene(folder), out = folder.file("out.h5");
   const Result r = granflow("dem " + scene + " -o " + out + " --threads 1 --checkpoint-every 0.25 --snapshots 0.5");
@@ -50,27 +52,30 @@ TEST(DemCommand, WritesTheFinalStateWithProvenanceAndResumes) {
   // Not a terminal: only the summary line.
   EXPECT_THAT(r.output, StartsWith("granflow dem: wrote " + out));
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1);
-  LoadedCheckpoint final_state = read_checkpoint(out);
-  EXPECT_EQ(final_state.simulation.particles().size(), 120u);
-  io::Hdf5Reader in(out, kCheckpointFormat, kCheckpointVersion);
-  const io::Provenance p = io::read_provenance_group(in);
-  EXPECT_EQ(p.threads, 1);
-  EXPECT_GT(p.particle_steps_per_second, 0.0);
-  EXPECT_THAT(p.command_line, HasSubstr("--checkpoint-every 0.25"));
+  const io::Profiles p = io::read_profiles(out);
+  for (const char* field : {"vx", "phi", "q6", "q6_local", "pressure", "mu", "inertial_number", "stress_xy"})
+    EXPECT_TRUE(p.mean.count(field) && p.std.count(field)) << field;
+  EXPECT_EQ(p.provenance.threads, 1);
+  EXPECT_GT(p.provenance.particle_steps_per_second, 0.0);
+  EXPECT_THAT(p.provenance.command_line, HasSubstr("--checkpoint-every 0.25"));
+  EXPECT_TRUE(p.measurement.count("q6_cutoff"));
+  EXPECT_TRUE(p.measurement_notes.count("steady_state"));
   EXPECT_TRUE(std::filesystem::exists(out + ".checkpoint.h5"));
-  // Two snapshots of 120 particles plus the base, LAMMPS dump frames.
   std::ifstream dump(out + ".snapshots.dump");
   std::string first;
   std::getline(dump, first);
   EXPECT_EQ(first, "ITEM: TIMESTEP");
 
-  // Resuming a finished run continues from its last checkpoint: the same final state.
+  // Resuming a finished run continues from its last checkpoint: the same profiles.
   std::filesystem::remove(out);
   const Result again = granflow("dem " + scene + " -o " + out + " --threads 1 --resume");
   ASSERT_EQ(again.exit_code, 0) << again.output;
-  LoadedCheckpoint resumed = read_checkpoint(out);
-  EXPECT_EQ(resumed.simulation.particles().x, final_state.simulation.particles().x);
-  EXPECT_EQ(resumed.simulation.time(), final_state.simulation.time());
+  const io::Profiles q = io::read_profiles(out);
+  for (const auto& [name, map] : p.mean)
+    for (Eigen::Index i = 0; i < map.size(); ++i) {
+      double a = map.data()[i], b = q.mean.at(name).data()[i];
+      EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << name;
+    }
 }
 
 TEST(DemCommand, ResumeWithoutACheckpointIsAOneLineError) {
