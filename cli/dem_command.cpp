@@ -116,10 +116,10 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
   provenance.wall_time_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   extras.provenance = &provenance;
   dem::write_checkpoint(options.output_path, *sim, extras);
-  std::printf("granflow dem: wrote %s: %zu particles on a %zu-sphere base (bed phi %.3f), t = %.2f, "
-              "%.3g particle-steps/s on %d thread%s, wall time %s\n",
+  std::printf("granflow dem: wrote %s: %zu particles on a %zu-sphere base (packing fraction %.3f, slice %.3f), "
+              "t = %.2f, %.3g particle-steps/s on %d thread%s, wall time %s\n",
               options.output_path.c_str(), sim->particles().size(), sim->base().size(), sim->base().bed_packing_fraction,
-              sim->time(), provenance.particle_steps_per_second, sim->threads(), sim->threads() == 1 ? "" : "s",
+              sim->base().slice_packing_fraction, sim->time(), provenance.particle_steps_per_second, sim->threads(), sim->threads() == 1 ? "" : "s",
               duration_text(provenance.wall_time_seconds).c_str());
 }
 

@@ -5,7 +5,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <barrier>
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <sstream>
 
@@ -74,6 +76,7 @@ Simulation Simulation::channel(const io::Scene& scene, int threads) {
 }
 
 void Simulation::set_threads(int threads) {
+  omp_set_dynamic(0);  // the team must have exactly threads_ members (one work range each)
   threads_ = threads > 0 ? threads : omp_get_max_threads();
   buffers_.assign(static_cast<std::size_t>(threads_), {});
   if (threads_ > 1)
@@ -273,8 +276,15 @@ void Simulation::run_steps(std::int64_t n) {
                   list_.z0.data()};
   };
 
+  // The team's barrier: C++20 std::barrier spins briefly, then sleeps in the kernel, so a team
+  // on a machine shared with other work does not burn the time slice a descheduled partner
+  // needs (OpenMP's default barrier spins far longer: 10× slower with 2 threads on 2 busy cores).
+  std::optional<std::barrier<>> sync;
+
 #pragma omp parallel num_threads(threads_)
   {
+#pragma omp single
+    sync.emplace(omp_get_num_threads());
     Arrays s = bind();
     const int t = omp_get_thread_num();
     const int team = omp_get_num_threads();
@@ -313,12 +323,12 @@ void Simulation::run_steps(std::int64_t n) {
     for (std::size_t i = begin; i < end; ++i) max_sq = std::max(max_sq, kick_and_drift(i));
     for (std::int64_t step_index = 0; step_index < n; ++step_index) {
       max_displacement_sq_[static_cast<std::size_t>(t)] = max_sq;
-#pragma omp barrier
+      if (team > 1) sync->arrive_and_wait();
       bool rebuild_now = false;
       for (int u = 0; u < team; ++u) rebuild_now = rebuild_now || max_displacement_sq_[static_cast<std::size_t>(u)] > limit_sq;
       if (rebuild_now) {
-#pragma omp single
-        rebuild();
+        if (t == 0) rebuild();
+        if (team > 1) sync->arrive_and_wait();
         s = bind();
       }
       // Contact forces into this thread's buffer (one thread: the particle arrays themselves).
@@ -344,9 +354,7 @@ void Simulation::run_steps(std::int64_t n) {
         if (wall_friction) forces<false, true>(t, fx, fy, fz, tx, ty, tz);
         else forces<false, false>(t, fx, fy, fz, tx, ty, tz);
       }
-      if (team > 1) {
-#pragma omp barrier
-      }
+      if (team > 1) sync->arrive_and_wait();
       // Sum the buffers in thread order, add gravity, second half kick (and the next step's
       // first kick and drift).
       const bool more = step_index + 1 < n;
