@@ -89,9 +89,10 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
   if (run.progress) std::fprintf(stderr, "\n");
   io::write_profiles(options.output_path, profiles);
   const bool steady = profiles.measurement_notes.at("steady_state") == "reached";
-  std::printf("granflow dem: wrote %s: %lld particles, %zu x %zu bins, %lld sets of %g; steady state %s; "
-              "%.3g particle-steps/s on %d thread%s, wall time %s\n",
-              options.output_path.c_str(), static_cast<long long>(scene.particles.count), profiles.ny(), profiles.nz(),
+  std::printf("granflow dem: wrote %s: %lld particles (base cut from a bed of packing fraction %.3f), %zu x %zu "
+              "bins, %lld sets of %g; steady state %s; %.3g particle-steps/s on %d thread%s, wall time %s\n",
+              options.output_path.c_str(), static_cast<long long>(scene.particles.count),
+              profiles.measurement.at("base_bed_packing_fraction"), profiles.ny(), profiles.nz(),
               static_cast<long long>(scene.run.sets), scene.run.set_time,
               steady ? ("reached " + std::to_string(profiles.measurement.at("steady_state_time")) + " after the tilt").c_str()
                      : "NOT reached (averages of a transient)",

@@ -244,7 +244,8 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   p.measurement["sample_interval"] = scene.run.sample_interval;
   p.measurement["q6_cutoff"] = state.q6_cutoff;
   p.measurement_notes["q6_cutoff_source"] = state.q6_cutoff_source;
-  p.measurement["base_packing_fraction"] = sim->base().slice_packing_fraction;
+  p.measurement["base_bed_packing_fraction"] = sim->base().bed_packing_fraction;
+  p.measurement["base_slice_packing_fraction"] = sim->base().slice_packing_fraction;
   return p;
 }
 
