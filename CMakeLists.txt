@@ -26,16 +26,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
-# The version recorded in every output's provenance.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GRANFLOW_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT GRANFLOW_GIT_VERSION)
-  set(GRANFLOW_GIT_VERSION "unknown")
-endif()
-set(GRANFLOW_VERSION_STRING "${PROJECT_VERSION}+${GRANFLOW_GIT_VERSION}")
-
 add_subdirectory(io)
 add_subdirectory(dem)
 add_subdirectory(fitting)

@@ -4,8 +4,6 @@
 
 namespace granflow::io {
 
-std::string granflow_version() { return GRANFLOW_VERSION_STRING; }
-
 Provenance make_provenance(int argc, const char* const* argv) {
   Provenance p;
   p.version = granflow_version();
