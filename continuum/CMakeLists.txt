@@ -1,4 +1,17 @@
 # granflow_continuum: the cross-section momentum balance and its SUNDIALS solvers.
-add_library(granflow_continuum INTERFACE)
-target_include_directories(granflow_continuum INTERFACE include)
-target_link_libraries(granflow_continuum INTERFACE granflow_fitting granflow_io)
+add_library(granflow_continuum
+  src/cross_section_grid.cpp
+  src/q6_map.cpp
+  src/pressure.cpp
+  src/momentum_balance.cpp
+  src/kinsol_steady_solver.cpp
+  src/cvode_transient_solver.cpp
+  src/continuation.cpp
+  src/height_from_particle_count.cpp
+  src/prediction.cpp)
+target_include_directories(granflow_continuum PUBLIC include)
+target_link_libraries(granflow_continuum
+  PUBLIC granflow_fitting granflow_io Eigen3::Eigen
+  PRIVATE SUNDIALS::kinsol_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
+          SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared SUNDIALS::sunlinsoldense_shared)

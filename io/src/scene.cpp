@@ -94,6 +94,9 @@ void for_each_key(Scene& s, Visitor&& v) {
   v.optional_number("continuum", "height", n.height, kPositive);
   v.choice("continuum", "wall_condition", n.wall_condition, {"coulomb", "no_slip", "frictionless"});
   v.number("continuum", "stretching", n.stretching, kUnit);
+  v.number("continuum", "regularisation", n.regularisation, kNonNegative);
+  v.number("continuum", "phi_floor", n.phi_floor, kUnit);
+  v.choice("continuum", "breakdown", n.breakdown, {"fail", "extend"});
 }
 
 // Reads each key from a parsed TOML table, checking type and range.

@@ -186,7 +186,13 @@ INSTANTIATE_TEST_SUITE_P(
         RangeCase{"[continuum]\nwall_condition = \"sticky\"\n",
                   "s.toml: continuum.wall_condition = \"sticky\" is not one of coulomb, no_slip, frictionless"},
         RangeCase{"[continuum]\nstretching = 1\n",
-                  "s.toml: continuum.stretching = 1 is outside its allowed range [0, 1)"}));
+                  "s.toml: continuum.stretching = 1 is outside its allowed range [0, 1)"},
+        RangeCase{"[continuum]\nregularisation = -1e-6\n",
+                  "s.toml: continuum.regularisation = -1e-06 is outside its allowed range [0, inf)"},
+        RangeCase{"[continuum]\nphi_floor = 1\n",
+                  "s.toml: continuum.phi_floor = 1 is outside its allowed range [0, 1)"},
+        RangeCase{"[continuum]\nbreakdown = \"floor\"\n",
+                  "s.toml: continuum.breakdown = \"floor\" is not one of fail, extend"}));
 
 TEST(Scene, SyntaxErrorNamesLine) {
   EXPECT_THAT(error_of("[channel]\nwidth = = 3\n"), HasSubstr("s.toml:2:"));

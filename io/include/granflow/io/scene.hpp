@@ -57,6 +57,9 @@ struct ContinuumSpec {
   std::optional<double> height;          // fixes H; otherwise H follows from the particle count
   std::string wall_condition = "coulomb";  // "coulomb", "no_slip" or "frictionless"
   double stretching = 0.0;               // grid stretching towards base and walls, in [0, 1)
+  double regularisation = 0.0;           // final yield regularisation ε; 0 = driven down until Q settles
+  double phi_floor = 0.3;                // the dense local law ends where φ(I) would fall below this
+  std::string breakdown = "fail";        // "fail" (report it) or "extend" (the well-posed extension)
 };
 
 struct Scene {

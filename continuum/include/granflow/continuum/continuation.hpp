@@ -1,0 +1,46 @@
+#pragma once
+// The regularised steady state, driven towards the unregularised one. At each level ε of the yield
+// regularisation (and δ = ε d of the wall's sign(u)) the steady momentum balance is solved with φ
+// frozen, φ is updated from φ(I) and P from φ until φ stops changing, and the flow rate is
+// recorded; ε is then divided by ten. With `regularisation` = 0 the continuation stops when the
+// flow rate changes by less than the tolerance between two levels, so the last change is the
+// answer's own regularisation error; a given `regularisation` is the final ε instead.
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+
+#include "granflow/continuum/momentum_balance.hpp"
+#include "granflow/continuum/solver_stats.hpp"
+
+namespace granflow::continuum {
+
+struct ContinuationOptions {
+  std::string method = "auto";    // "kinsol", "cvode" or "auto" (KINSOL, CVODE when Newton fails)
+  double tolerance = 1e-6;        // scaled residual of each solve; φ change; flow-rate change
+  double epsilon_start = 1e-2;    // first ε, in units of √(g/d)
+  double regularisation = 0.0;    // final ε; 0 = drive down until the flow rate settles
+  double epsilon_min = 1e-9;
+  int max_phi_iterations = 50;
+  std::function<void(const std::string&)> progress;  // optional, one line per level
+};
+
+struct ContinuationResult {
+  double epsilon = 0.0;             // final ε
+  double flow_rate = 0.0;           // ∫∫ φ u dy dz on the solved grid
+  double flow_rate_change = 0.0;    // |Q(ε_last) − Q(ε_previous)| / |Q(ε_last)|; 0 with one level
+  SolverStats stats;
+};
+
+// ∫∫ φ u dy dz over the problem's grid
+double solid_flow_rate(const MomentumBalance& problem, const Eigen::VectorXd& u);
+
+// u in: the initial guess; out: the solution. problem's φ and regularisation are left at the
+// final state. Throws granflow::Error(no_solution) if no solver reaches a steady state.
+ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::VectorXd& u,
+                                           const ContinuationOptions& options);
+
+// One level: the steady state at the problem's current ε with φ(I) converged.
+void solve_level(MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
+                 SolverStats& stats);
+
+}  // namespace granflow::continuum

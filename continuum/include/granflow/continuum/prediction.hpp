@@ -1,0 +1,69 @@
+#pragma once
+// The library entry point of the continuum model: a scene, a rheology and a q6 map in, the
+// predicted cross-section field out (DESIGN.md "Field HDF5"), with its outcome stated.
+//
+// What is solved is only what the scene needs: a z-independent scene (frictionless walls, or
+// Coulomb walls with μw = 0, and q6 constant across the width) is solved in 1D; a mirror-symmetric
+// one (q6 symmetric in z, even nz) on half the width; the field is always the full ny × nz grid.
+//
+// Outcomes:
+//   flowing                 the steady state, its regularisation error recorded;
+//   static_bed              gravity cannot overcome μs and the walls: u = 0 everywhere, said so;
+//   local_model_breakdown   somewhere the stress ratio the flow demands reaches the end of the
+//                           dense local law (I beyond I_floor, where φ(I) = φ_floor, close to
+//                           μm(q6)): reported with where and how large. The field then holds the
+//                           well-posed extension of local_rheology.hpp (μ continued linearly,
+//                           φ = φ_floor there), which is an answer only if the caller opted in
+//                           ([continuum] breakdown = "extend"); `granflow predict` refuses it otherwise.
+// No steady state (tan β ≥ μm(q6) at the free surface, where walls carry no load since P → 0, or
+// no solver reaching one) is a granflow::Error(no_solution) with one line.
+#include <functional>
+#include <string>
+
+#include "granflow/continuum/q6_map.hpp"
+#include "granflow/continuum/solver_stats.hpp"
+#include "granflow/fitting/rheology.hpp"
+#include "granflow/io/field_file.hpp"
+#include "granflow/io/scene.hpp"
+
+namespace granflow::continuum {
+
+enum class Outcome { flowing, static_bed, local_model_breakdown };
+const char* outcome_name(Outcome outcome);
+
+struct PredictionOptions {
+  bool reduce = true;  // solve in 1D or on half the width when the scene allows
+  std::function<void(const std::string&)> progress;
+};
+
+struct BreakdownReport {
+  int faces = 0;                 // faces past I_floor
+  double y = 0.0, z = 0.0;       // where the worst is
+  double stress_ratio = 0.0;     // |τ|/P the flow demands there
+  double mu_m = 0.0;             // μm(q6) there
+  double inertial_number = 0.0;  // I there
+  double I_floor = 0.0;          // end of the dense law there
+  std::string text;              // one line
+};
+
+struct Prediction {
+  io::Field field;
+  Outcome outcome = Outcome::flowing;
+  BreakdownReport breakdown;
+  std::string reduction;  // "1d", "half_width" or "full_width"
+  double height = 0.0;
+  double flow_rate = 0.0;              // ∫∫ φ u dy dz over the full section (solid volume flux / Lx⁰)
+  double surface_centre_velocity = 0.0;
+  double fixed_bed_height = 0.0;       // at the centre line
+  double max_wall_slip = 0.0;
+  double regularisation = 0.0;         // final ε
+  double regularisation_flow_rate_change = 0.0;  // relative, last two continuation levels
+  double gravity_force = 0.0, base_force = 0.0, wall_force = 0.0;  // per unit length downslope
+  SolverStats stats;
+  double run_time_seconds = 0.0;
+};
+
+Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
+                   const PredictionOptions& options = {});
+
+}  // namespace granflow::continuum

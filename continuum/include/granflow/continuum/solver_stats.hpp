@@ -1,0 +1,26 @@
+#pragma once
+// Counters of the SUNDIALS solves behind one prediction, and the convergence target of a solve.
+#include <string>
+
+namespace granflow::continuum {
+
+struct SolverStats {
+  long newton_iterations = 0;      // KINSOL nonlinear iterations
+  long jacobian_evaluations = 0;   // KINSOL and CVODE
+  long residual_evaluations = 0;
+  long linear_setups = 0;
+  long time_steps = 0;             // CVODE steps
+  long kinsol_failures = 0;        // KINSOL solves that did not converge (then CVODE took over)
+  int continuation_steps = 0;      // regularisation levels solved
+  int phi_iterations = 0;          // φ(I) ↔ P updates
+  std::string method;              // "kinsol", "cvode" or "kinsol+cvode"
+};
+
+// A steady solve is converged when max_c |r_c| / (ρp φ_c g sin β) ≤ tolerance (the residual
+// relative to the local weight of the material).
+struct SteadyTolerance {
+  double tolerance = 1e-6;
+  int max_iterations = 200;
+};
+
+}  // namespace granflow::continuum

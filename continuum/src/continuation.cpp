@@ -1,0 +1,106 @@
+#include "granflow/continuum/continuation.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "granflow/continuum/cvode_transient_solver.hpp"
+#include "granflow/continuum/kinsol_steady_solver.hpp"
+#include "granflow/io/error.hpp"
+
+namespace granflow::continuum {
+namespace {
+
+void note_method(SolverStats& stats, const std::string& used) {
+  if (stats.method.empty()) stats.method = used;
+  else if (stats.method.find(used) == std::string::npos) stats.method += "+" + used;
+}
+
+// The steady state at frozen φ and ε by the chosen method.
+void steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
+                  SolverStats& stats) {
+  SteadyTolerance tolerance{options.tolerance, 200};
+  if (options.method != "cvode") {
+    if (kinsol_steady_solve(problem, u, tolerance, stats)) {
+      note_method(stats, "kinsol");
+      return;
+    }
+    if (options.method == "kinsol") {
+      std::ostringstream s;
+      s << "no steady state found: KINSOL Newton did not converge at regularisation " << problem.epsilon()
+        << " (try [continuum] method = \"auto\" or \"cvode\")";
+      throw Error(s.str(), ErrorKind::no_solution);
+    }
+  }
+  // CVODE: the pseudo-transient route (the fallback of "auto"), then a Newton polish.
+  Eigen::VectorXd v = u;
+  bool reached = cvode_steady_solve(problem, v, tolerance, stats);
+  note_method(stats, "cvode");
+  if (reached) {
+    u = v;
+    return;
+  }
+  if (options.method == "auto" && kinsol_steady_solve(problem, v, tolerance, stats)) {
+    u = v;
+    return;
+  }
+  std::ostringstream s;
+  s << "no steady state found: neither Newton nor time integration reached a steady flow at regularisation "
+    << problem.epsilon() << " (the flow keeps accelerating or the solver cannot follow it)";
+  throw Error(s.str(), ErrorKind::no_solution);
+}
+
+}  // namespace
+
+double solid_flow_rate(const MomentumBalance& problem, const Eigen::VectorXd& u) {
+  const auto& g = problem.grid();
+  double q = 0.0;
+  for (int j = 0; j < g.ny(); ++j)
+    for (int k = 0; k < g.nz(); ++k) q += problem.phi()[g.index(j, k)] * u[g.index(j, k)] * g.dy(j) * g.dz(k);
+  return q;
+}
+
+void solve_level(MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
+                 SolverStats& stats) {
+  for (int iteration = 0; iteration < options.max_phi_iterations; ++iteration) {
+    steady_solve(problem, u, options, stats);
+    ++stats.phi_iterations;
+    Eigen::VectorXd phi = problem.phi_from_flow(u.data());
+    double change = (phi - problem.phi()).cwiseAbs().maxCoeff();
+    if (change <= options.tolerance) return;  // φ(I) and P consistent with u
+    problem.set_phi(phi);
+  }
+  std::ostringstream s;
+  s << "no steady state found: φ(I) and the pressure did not settle in " << options.max_phi_iterations
+    << " updates";
+  throw Error(s.str(), ErrorKind::no_solution);
+}
+
+ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::VectorXd& u,
+                                           const ContinuationOptions& options) {
+  ContinuationResult result;
+  const double target = options.regularisation > 0.0 ? options.regularisation : options.epsilon_min;
+  double epsilon = std::max(options.epsilon_start, target);
+  double previous_q = 0.0;
+  for (int level = 0;; ++level) {
+    problem.set_regularisation(epsilon, epsilon * problem.spec().d);  // δ = ε d
+    solve_level(problem, u, options, result.stats);
+    ++result.stats.continuation_steps;
+    double q = solid_flow_rate(problem, u);
+    result.epsilon = epsilon;
+    result.flow_rate = q;
+    if (level > 0) result.flow_rate_change = std::abs(q - previous_q) / std::max(std::abs(q), 1e-300);
+    if (options.progress) {
+      std::ostringstream s;
+      s << "regularisation " << epsilon << ": flow rate " << q;
+      if (level > 0) s << " (relative change " << result.flow_rate_change << ")";
+      options.progress(s.str());
+    }
+    previous_q = q;
+    bool settled = options.regularisation == 0.0 && level > 0 && result.flow_rate_change <= options.tolerance;
+    if (settled || epsilon <= target * (1.0 + 1e-12)) break;
+    epsilon = std::max(epsilon / 10.0, target);
+  }
+  return result;
+}
+
+}  // namespace granflow::continuum
