@@ -256,6 +256,7 @@ void MomentumBalance::jacobian(const double* u, const std::function<void(int, in
 Eigen::VectorXd MomentumBalance::cell_mean(const double* u, double FaceFlux::*quantity) const {
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(size()), count = Eigen::VectorXd::Zero(size());
   for (std::size_t i = 0; i < faces_.size(); ++i) {
+    if (faces_[i].y_face < 0) continue;  // y-faces only: their |γ̇| has both components
     double I = flux(i, u).*quantity;
     for (int c : {faces_[i].lower, faces_[i].upper}) {
       if (c < 0) continue;

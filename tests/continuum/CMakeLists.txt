@@ -1,3 +1,3 @@
 granflow_test(continuum_test
-  SOURCES cross_section_grid_test.cpp bagnold_profile_test.cpp
+  SOURCES cross_section_grid_test.cpp bagnold_profile_test.cpp wall_friction_test.cpp reductions_test.cpp
   LIBS granflow_continuum granflow_fitting granflow_io)

@@ -51,7 +51,6 @@ TEST(BagnoldProfile, ConvergesAtLeastAtOrderOneAndAHalf) {
   for (int i = 0; i < 4; ++i) e[i] = bagnold_error(ny[i]).max_relative;
   for (int i = 1; i < 4; ++i) {
     double order = std::log2(e[i - 1] / e[i]);
-    RecordProperty("order_" + std::to_string(ny[i]), std::to_string(order));
     std::printf("Bagnold ny = %d: max relative error %.3e, observed order %.3f\n", ny[i], e[i], order);
     EXPECT_GE(order, 1.5);
   }

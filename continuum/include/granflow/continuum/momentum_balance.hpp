@@ -99,8 +99,10 @@ class MomentumBalance {
   double coulomb_stress(int c, const double* u) const;
   bool is_coulomb(SideCondition s) const { return s == SideCondition::coulomb; }
 
-  // The mean of a face quantity over each cell's faces that carry a gradient (base, interior and
-  // no-slip faces), e.g. the cell inertial number I_c = cell_mean(u, &FaceFlux::I), and φ(I_c).
+  // The mean of a face quantity over each cell's y-faces that carry a gradient (the base and the
+  // interior ones; their |γ̇| has the normal and the averaged tangential component), e.g. the cell
+  // inertial number I_c = cell_mean(u, &FaceFlux::I), and φ(I_c). In 1D each face has exactly the
+  // stress ratio tan β, so I_c = Iβ and φ is uniform; a z-independent 2D problem gives the same.
   Eigen::VectorXd cell_mean(const double* u, double FaceFlux::*quantity) const;
   Eigen::VectorXd phi_from_flow(const double* u) const;
 
