@@ -1,7 +1,13 @@
 // granflow predict SCENE.toml --rheology RHEOLOGY.json [--q6 VALUE|PROFILES.h5] -o FIELD.h5
+#include <chrono>
+#include <cstdio>
+#include <string>
+
 #include "commands.hpp"
+#include "granflow/continuum/prediction.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/field_file.hpp"
 #include "granflow/io/scene.hpp"
 
 namespace granflow::cli {
@@ -14,14 +20,53 @@ struct PredictOptions {
   std::string output_path;
 };
 
-void run_predict(const PredictOptions& options, const Invocation&) {
+// --q6: a number (uniform order) or a profiles file (its q6 map); absent: disordered.
+continuum::Q6Source q6_source(const std::string& text, const fitting::Rheology& rheology) {
+  if (text.empty()) return continuum::uniform_q6(rheology.disordered.q6);
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == text.size()) return continuum::uniform_q6(value);
+  return continuum::q6_from_profiles(text);
+}
+
+void print_summary(const continuum::Prediction& p, const std::string& output) {
+  const auto& s = p.stats;
+  std::printf("outcome                  %s\n", continuum::outcome_name(p.outcome));
+  std::printf("height H                 %.6g\n", p.height);
+  std::printf("flow rate (int phi vx)   %.6g\n", p.flow_rate);
+  std::printf("surface centre velocity  %.6g\n", p.surface_centre_velocity);
+  std::printf("max wall slip            %.6g\n", p.max_wall_slip);
+  std::printf("fixed-bed height (centre) %.6g\n", p.fixed_bed_height);
+  std::printf("regularisation           %.3g (flow rate changed %.3g relative over the last step)\n", p.regularisation,
+              p.regularisation_flow_rate_change);
+  std::printf("solver                   %s on %s; %ld Newton iterations, %ld Jacobians, %ld time steps, "
+              "%d continuation steps, %d phi updates\n",
+              s.method.empty() ? "none" : s.method.c_str(), p.reduction.c_str(), s.newton_iterations,
+              s.jacobian_evaluations, s.time_steps, s.continuation_steps, s.phi_iterations);
+  std::printf("run time                 %.3g ms\n", 1e3 * p.run_time_seconds);
+  std::printf("wrote                    %s\n", output.c_str());
+}
+
+void run_predict(const PredictOptions& options, const Invocation& invocation) {
+  const auto start = std::chrono::steady_clock::now();
   io::Scene scene = io::read_scene_file(options.scene_path);
   fitting::RheologyFile rheology = fitting::read_rheology_file(options.rheology_path);
-  (void)scene;
-  (void)rheology;
-  throw Error("predict: the continuum solver is not built yet (issue #6); " + options.output_path +
-                  " was not written",
-              ErrorKind::not_available);
+  continuum::Q6Source q6 = q6_source(options.q6, rheology.rheology);
+  continuum::Prediction p = continuum::predict(scene, rheology.rheology, q6);
+  if (p.outcome == continuum::Outcome::local_model_breakdown && scene.continuum.breakdown != "extend")
+    throw Error(p.breakdown.text + "; set [continuum] breakdown = \"extend\" for the well-posed extension; " +
+                    options.output_path + " was not written",
+                ErrorKind::no_solution);
+  p.field.provenance = io::make_provenance(invocation.argc, invocation.argv);
+  p.field.provenance.wall_time_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  io::write_field(options.output_path, p.field);
+  print_summary(p, options.output_path);
 }
 
 }  // namespace

@@ -5,3 +5,5 @@ granflow_test(continuum_test
 granflow_test(continuum_large_grid_test SLOW
   SOURCES large_grid_test.cpp
   LIBS granflow_continuum granflow_fitting granflow_io)
+granflow_test(predict_cli_test SOURCES predict_cli_test.cpp LIBS granflow_io)
+add_dependencies(predict_cli_test granflow)
