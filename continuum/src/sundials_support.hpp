@@ -57,7 +57,8 @@ struct JacobianSystem {
   JacobianSystem(const MomentumBalance& problem, N_Vector y, SUNContext ctx) {
     const sunindextype n = problem.size();
     const sunindextype bw = problem.bandwidth();
-    banded = bw <= 12;
+    // banded LU measured faster than KLU up to 400 × 100 half-width sections (bench/continuum_bench)
+    banded = bw <= 64;
     if (banded) {
       A = check_pointer(SUNBandMatrix(n, bw, bw, ctx), "SUNBandMatrix");
       solver = check_pointer(SUNLinSol_Band(y, A, ctx), "SUNLinSol_Band");

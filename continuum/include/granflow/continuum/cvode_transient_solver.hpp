@@ -14,7 +14,8 @@ std::vector<Eigen::VectorXd> cvode_transient(const MomentumBalance& problem, con
                                              const std::vector<double>& times, double relative_tolerance,
                                              SolverStats& stats);
 
-// Integrates from u until the scaled residual meets the tolerance (or t_max); returns whether it did.
+// Integrates from u until the scaled residual meets the tolerance, or u changes by less than the
+// tolerance (relative) over a doubling of the time (or t_max); returns whether it did.
 bool cvode_steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, const SteadyTolerance& tolerance,
                         SolverStats& stats, double t_max = 1e6);
 

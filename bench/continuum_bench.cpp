@@ -1,0 +1,125 @@
+// Work–precision of the continuum solver: run time against error, over grid sizes, tolerances
+// and both SUNDIALS solvers. 1D: against the analytic Bagnold profile. 2D: the reference paper's
+// cross-section (H = 40, W = 10, μw = 0.1, β = 28°, disordered Table I rheology) against a 4×
+// refined solution. Run: build/bench/continuum_bench [--quick]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <numbers>
+#include <string>
+
+#include "granflow/continuum/prediction.hpp"
+#include "granflow/fitting/rheology_file.hpp"
+#include "granflow/io/error.hpp"
+
+using namespace granflow;
+
+namespace {
+
+fitting::Rheology table_one() {
+  return fitting::read_rheology_file(std::string(GRANFLOW_SOURCE_DATA) + "/rheology/mandal_khakhar_table1.json").rheology;
+}
+
+io::Scene scene_of(double H, const std::string& walls, double mu_w, int ny, int nz, double tolerance,
+                   const std::string& method, double stretching = 0.0) {
+  io::Scene s;
+  s.channel.inclination_deg = 28.0;
+  s.channel.wall_friction = mu_w;
+  s.continuum.height = H;
+  s.continuum.wall_condition = walls;
+  s.continuum.ny = ny;
+  s.continuum.nz = nz;
+  s.continuum.tolerance = tolerance;
+  s.continuum.method = method;
+  s.continuum.stretching = stretching;
+  return s;
+}
+
+// The fastest of a few runs (at least 3, until 0.3 s are spent), in seconds.
+template <class F>
+double best_time(F&& run) {
+  double best = HUGE_VAL, spent = 0.0;
+  for (int i = 0; i < 50 && (i < 3 || spent < 0.3); ++i) {
+    auto t0 = std::chrono::steady_clock::now();
+    run();
+    double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, t);
+    spent += t;
+  }
+  return best;
+}
+
+void bagnold_table(const fitting::Rheology& r, bool quick) {
+  const double H = 40.0, beta = 28.0 * std::numbers::pi / 180.0;
+  const auto& d = r.disordered;
+  const double I_beta = fitting::inertial_number_for_friction(std::tan(beta), d);
+  const double phi = fitting::volume_fraction(I_beta, d.phi_max, d.a, d.b);
+  auto exact = [&](double y) {
+    return 2.0 / 3.0 * I_beta * std::sqrt(phi * std::cos(beta)) * (std::pow(H, 1.5) - std::pow(H - y, 1.5));
+  };
+  std::printf("\n1D Bagnold profile (H = 40, beta = 28 deg, frictionless walls): error = max|u - u_exact| / u_exact(H)\n");
+  std::printf("%-7s %6s %9s %12s %10s %8s %8s\n", "method", "ny", "tolerance", "error", "time [ms]", "Newton", "steps");
+  for (const char* method : {"kinsol", "cvode"}) {
+    for (double tol : {1e-4, 1e-6, 1e-8}) {
+      for (int ny : {16, 32, 64, 128, 256, 512, 1024}) {
+        if (quick && ny > 256) continue;
+        io::Scene s = scene_of(H, "frictionless", 0.0, ny, 1, tol, method);
+        continuum::Prediction p;
+        double t = best_time([&] { p = continuum::predict(s, r, continuum::uniform_q6(d.q6)); });
+        double err = 0.0;
+        for (int j = 0; j < ny; ++j) err = std::max(err, std::abs(p.field.map("vx")(j, 0) - exact(p.field.y[j])));
+        std::printf("%-7s %6d %9.0e %12.3e %10.3f %8ld %8ld\n", method, ny, tol, err / exact(H), 1e3 * t,
+                    p.stats.newton_iterations, p.stats.time_steps);
+      }
+    }
+  }
+}
+
+void cross_section_table(const fitting::Rheology& r, bool quick) {
+  const int ref_ny = quick ? 160 : 320, ref_nz = quick ? 40 : 80;
+  std::printf("\nPaper cross-section (H = 40, W = 10, mu_w = 0.1 Coulomb, beta = 28 deg): errors against %d x %d\n",
+              ref_ny, ref_nz);
+  std::printf("(cvode rows: regularisation fixed at 1e-5, which is part of their error)\n");
+  std::printf("%-7s %5s %4s %7s %9s %12s %12s %10s %8s %8s %6s\n", "method", "ny", "nz", "stretch", "tolerance",
+              "Q error", "u_s error", "time [ms]", "Newton", "steps", "levels");
+  for (double stretching : {0.0, 0.5}) {
+    continuum::Prediction ref =
+        continuum::predict(scene_of(40.0, "coulomb", 0.1, ref_ny, ref_nz, 1e-8, "kinsol", stretching), r,
+                           continuum::uniform_q6(r.disordered.q6));
+    for (const char* method : {"kinsol", "cvode"}) {
+      for (double tol : {1e-3, 1e-4, 1e-6}) {
+        for (auto [ny, nz] : {std::pair{20, 6}, std::pair{40, 10}, std::pair{80, 20}}) {
+          const bool cvode = std::string(method) == "cvode";
+          if (cvode && tol < 1e-4) continue;
+          io::Scene s = scene_of(40.0, "coulomb", 0.1, ny, nz, tol, method, stretching);
+          // CVODE alone does not get through ε ≲ 1e-6 in 2D (README): it stops at ε = 1e-5
+          if (cvode) s.continuum.regularisation = 1e-5;
+          continuum::Prediction p;
+          double t;
+          try {
+            t = best_time([&] { p = continuum::predict(s, r, continuum::uniform_q6(r.disordered.q6)); });
+          } catch (const Error& e) {
+            std::printf("%-7s %5d %4d %7.1f %9.0e  failed: %s\n", method, ny, nz, stretching, tol, e.what());
+            continue;
+          }
+          std::printf("%-7s %5d %4d %7.1f %9.0e %12.3e %12.3e %10.3f %8ld %8ld %6d\n", method, ny, nz, stretching, tol,
+                      std::abs(p.flow_rate - ref.flow_rate) / ref.flow_rate,
+                      std::abs(p.surface_centre_velocity - ref.surface_centre_velocity) / ref.surface_centre_velocity,
+                      1e3 * t, p.stats.newton_iterations, p.stats.time_steps, p.stats.continuation_steps);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  fitting::Rheology r = table_one();
+  bagnold_table(r, quick);
+  cross_section_table(r, quick);
+  return 0;
+}
