@@ -19,7 +19,7 @@ using namespace granflow;
 namespace {
 
 fitting::Rheology table_one() {
-  return fitting::read_rheology_file(std::string(GRANFLOW_SOURCE_DATA) + "/rheology/mandal_khakhar_table1.json").rheology;
+  return fitting::read_rheology_file(GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json").rheology;
 }
 
 io::Scene scene_of(double H, const std::string& walls, double mu_w, int ny, int nz, double tolerance,

@@ -10,7 +10,7 @@ namespace granflow::testing {
 
 // The paper's Table I (data/rheology/mandal_khakhar_table1.json).
 inline fitting::Rheology table_one() {
-  return fitting::read_rheology_file(std::string(GRANFLOW_SOURCE_DATA) + "/rheology/mandal_khakhar_table1.json").rheology;
+  return fitting::read_rheology_file(GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json").rheology;
 }
 
 // A channel of given height at β, walls as given; the paper's base case otherwise.

@@ -30,7 +30,7 @@ Result run(const std::string& arguments) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
-const std::string kRheology = std::string(GRANFLOW_SOURCE_DATA) + "/rheology/mandal_khakhar_table1.json";
+const std::string kRheology = GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json";
 
 std::string scene(const granflow::testing::ScratchFolder& dir, const std::string& text) {
   std::string path = dir.file("scene.toml");
