@@ -1,32 +1,146 @@
 // granflow demo: the whole pipeline on the shipped data, with no arguments.
+//   1. fit the ordered and disordered rheology to every shipped DEM profile (data/profiles);
+//      a state with too few bins in the shipped data takes the paper's Table I values, and the
+//      table says so;
+//   2. print the fitted rheology beside the paper's Table I;
+//   3. predict each shipped profile's own scene with its q6 map and compare with the DEM;
+//   4. draw the paper's figures into ./granflow-demo and say where.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
-#include <iostream>
 
 #include "commands.hpp"
+#include "figures.hpp"
+#include "granflow/fitting/bin_selection.hpp"
+#include "granflow/fitting/profile_data.hpp"
 #include "granflow/fitting/rheology_file.hpp"
+#include "granflow/fitting/rheology_fit.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/profiles_file.hpp"
+#include "validation_run.hpp"
 
 namespace granflow::cli {
 namespace {
 
+namespace fs = std::filesystem;
+
 // Where the shipped data live: GRANFLOW_DATA if set, else the source tree's data/.
-std::filesystem::path data_folder() {
+fs::path data_folder() {
   if (const char* env = std::getenv("GRANFLOW_DATA")) return env;
   return GRANFLOW_SOURCE_DATA;
 }
 
+std::vector<fs::path> shipped_profiles(const fs::path& data) {
+  std::vector<fs::path> paths;
+  if (fs::is_directory(data / "profiles"))
+    for (const auto& e : fs::directory_iterator(data / "profiles"))
+      if (e.path().extension() == ".h5") paths.push_back(e.path());
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
+
+struct StateResult {
+  fitting::RheologyParameters parameters;
+  std::array<double, 6> standard_error;
+  std::size_t n_points = 0;
+  bool fitted = false;
+};
+
+StateResult fit_state(const std::string& name, const fitting::FitData& bins, const fitting::RheologyParameters& paper) {
+  StateResult r;
+  r.standard_error.fill(NAN);
+  fitting::FitOptions options;
+  r.n_points = bins.size();
+  if (bins.size() < options.min_points) {
+    r.parameters = paper;
+    return r;
+  }
+  fitting::StateFit fit = fitting::fit_rheology({{name, bins}}, options).front();
+  r.parameters = fit.parameters;
+  r.standard_error = fit.standard_error;
+  r.fitted = true;
+  return r;
+}
+
+void print_comparison(const StateResult& dis, const StateResult& ord, const fitting::Rheology& paper) {
+  std::printf("\nrheology: fitted to the shipped DEM profiles (± one standard error) beside the paper's Table I\n");
+  std::printf("%-11s %-6s %5s", "state", "source", "n");
+  for (fitting::Parameter p : fitting::kParameters) std::printf(" %-15s", fitting::parameter_name(p));
+  std::printf(" %-6s\n", "q6");
+  auto row = [](const char* state, const StateResult& s, const fitting::RheologyParameters& table) {
+    std::printf("%-11s %-6s %5zu", state, s.fitted ? "fit" : "paper*", s.n_points);
+    for (std::size_t i = 0; i < fitting::kParameters.size(); ++i) {
+      char cell[32];
+      double v = fitting::value_of(s.parameters, fitting::kParameters[i]);
+      if (std::isfinite(s.standard_error[i])) std::snprintf(cell, sizeof cell, "%.3f±%.3f", v, s.standard_error[i]);
+      else std::snprintf(cell, sizeof cell, "%.3f", v);
+      std::printf(" %-15s", cell);
+    }
+    std::printf(" %-6.3f\n", s.parameters.q6);
+    std::printf("%-11s %-6s %5s", "", "paper", "");
+    for (fitting::Parameter p : fitting::kParameters) std::printf(" %-15.3f", fitting::value_of(table, p));
+    std::printf(" %-6.3f\n", table.q6);
+  };
+  row("disordered", dis, paper.disordered);
+  row("ordered", ord, paper.ordered);
+  if (!dis.fitted || !ord.fitted)
+    std::printf("* too few bins of this state in the shipped data to fit (%zu needed): the paper's values are used\n",
+                fitting::FitOptions{}.min_points);
+}
+
 void run_demo() {
-  std::filesystem::path data = data_folder();
+  const fs::path data = data_folder();
+  const fs::path out = fs::absolute("granflow-demo");
   fitting::RheologyFile paper = fitting::read_rheology_file((data / "rheology/mandal_khakhar_table1.json").string());
-  const auto& d = paper.rheology.disordered;
-  const auto& o = paper.rheology.ordered;
-  std::cout << "granflow demo — pipeline status\n"
-            << "  shipped rheology (Mandal & Khakhar Table I): disordered mu_s " << d.mu_s << " mu_m " << d.mu_m
-            << " I0 " << d.I0 << " | ordered mu_s " << o.mu_s << " mu_m " << o.mu_m << " I0 " << o.I0 << "\n"
-            << "  dem       not built yet (issues #3, #4)\n"
-            << "  fit       not built yet (issue #5)\n"
-            << "  predict   not built yet (issue #6)\n"
-            << "  validate  not built yet (issue #7)\n";
+  fitting::quiet_solver_logging();
+  std::vector<fs::path> paths = shipped_profiles(data);
+  std::printf("granflow demo — DEM profiles → fitted q6-weighted rheology → continuum prediction → comparison\n");
+  if (paths.empty()) throw Error("demo: no profiles under " + (data / "profiles").string());
+  std::vector<io::Profiles> runs;
+  fitting::FitData bins;
+  for (const fs::path& p : paths) {
+    runs.push_back(io::read_profiles(p.string()));
+    fitting::FitData more = fitting::profile_bins(runs.back(), p.string());
+    bins.insert(bins.end(), more.begin(), more.end());
+    std::printf("  %s: N = %lld, beta = %g, mu_pw = %g, %lld sets of %g, steady state %s\n", p.filename().c_str(),
+                static_cast<long long>(runs.back().scene.particles.count), runs.back().scene.channel.inclination_deg,
+                runs.back().scene.channel.wall_friction, static_cast<long long>(runs.back().scene.run.sets),
+                runs.back().scene.run.set_time, runs.back().measurement_notes.at("steady_state").c_str());
+  }
+
+  // 1–2. The fit, beside the paper.
+  fitting::SelectionRules rules;
+  fitting::BinSelection selection = fitting::select_bins(bins, rules);
+  std::printf("\nbins: %zu, flowing %zu, disordered (q6 < %g) %zu, ordered (q6 > %g) %zu\n", selection.total,
+              selection.flowing.size(), rules.disordered_q6_max, selection.disordered.size(), rules.ordered_q6_min,
+              selection.ordered.size());
+  StateResult dis = fit_state("disordered", selection.disordered, paper.rheology.disordered);
+  StateResult ord = fit_state("ordered", selection.ordered, paper.rheology.ordered);
+  print_comparison(dis, ord, paper.rheology);
+  fitting::Rheology fitted{dis.parameters, ord.parameters};
+  if (!(fitted.ordered.q6 > fitted.disordered.q6)) fitted.ordered.q6 = paper.rheology.ordered.q6;
+
+  // 3. Predict each profile's scene and compare.
+  std::printf("\nvalidation: each shipped scene predicted with the fitted rheology and its own q6 map\n");
+  std::vector<std::pair<std::string, ValidationRun>> validations;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    validations.emplace_back(paths[r].stem().string(), validate_profiles(runs[r], fitted));
+  print_validation_table(validations);
+
+  // 4. Figures.
+  std::vector<ProfileRun> series;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    series.push_back({paths[r].stem().string(), &runs[r], &validations[r].second.prediction.field});
+  std::vector<RheologyPoint> points;
+  for (const fitting::FitBin& b : selection.flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
+  std::vector<std::string> figures = {centreline_profiles_figure(series, out.string()),
+                                      rheology_figure(points, fitted, rules.disordered_q6_max, rules.ordered_q6_min, out.string()),
+                                      parity_figure(points, fitted, rules.disordered_q6_max, rules.ordered_q6_min, out.string())};
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    figures.push_back(cross_section_figure(series[r], out.string(), "cross_section_" + series[r].label));
+  std::printf("\nfigures (PNG, with their gnuplot scripts) in %s:\n", out.c_str());
+  for (const auto& f : figures) std::printf("  %s\n", fs::path(f).filename().c_str());
 }
 
 }  // namespace

@@ -9,6 +9,7 @@ constexpr int kExitBadInput = 1;      // a file, key or value is wrong (the mess
 constexpr int kExitNotAvailable = 2;  // the command is in the contract but not built yet
 constexpr int kExitNoSolution = 3;    // the physics has no answer (no steady state, ill-posed)
 constexpr int kExitInternal = 4;      // a solver or library failed
+constexpr int kExitCheckFailed = 5;   // a requested check did not pass (validate --max-error)
 constexpr int kExitUsage = 64;        // the command line itself is wrong (EX_USAGE)
 
 inline int exit_code(ErrorKind kind) {
@@ -17,6 +18,7 @@ inline int exit_code(ErrorKind kind) {
     case ErrorKind::not_available: return kExitNotAvailable;
     case ErrorKind::no_solution: return kExitNoSolution;
     case ErrorKind::internal: return kExitInternal;
+    case ErrorKind::check_failed: return kExitCheckFailed;
   }
   return kExitInternal;
 }

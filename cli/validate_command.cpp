@@ -1,8 +1,17 @@
 // granflow validate PROFILES.h5 --rheology RHEOLOGY.json [--json] [--max-error X]
+// Predicts the profile's own scene (H from its particle count) with the profile's q6 map and
+// compares the prediction with the DEM (continuum/validation.hpp defines the measures).
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
+#include "granflow/continuum/prediction.hpp"
+#include "granflow/continuum/validation.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
 #include "granflow/io/profiles_file.hpp"
+#include "validation_run.hpp"
 
 namespace granflow::cli {
 namespace {
@@ -17,9 +26,18 @@ struct ValidateOptions {
 void run_validate(const ValidateOptions& options, const Invocation&) {
   io::Profiles profiles = io::read_profiles(options.profiles_path);
   fitting::RheologyFile rheology = fitting::read_rheology_file(options.rheology_path);
-  (void)profiles;
-  (void)rheology;
-  throw Error("validate: DEM-vs-continuum validation is not built yet (issue #7)", ErrorKind::not_available);
+  ValidationRun run = validate_profiles(profiles, rheology.rheology);
+  const continuum::ValidationReport& r = run.report;
+  if (options.json) {
+    std::cout << validation_json(run).dump() << "\n";
+  } else {
+    print_validation_table({{options.profiles_path, run}});
+  }
+  if (options.max_error > 0.0 && !(r.vx_rel_l2 <= options.max_error)) {
+    throw Error("validate: " + options.profiles_path + ": vx_rel_l2 = " + std::to_string(r.vx_rel_l2) +
+                    " exceeds --max-error " + std::to_string(options.max_error),
+                ErrorKind::check_failed);
+  }
 }
 
 }  // namespace
@@ -30,7 +48,8 @@ void add_validate_command(CLI::App& app, const Invocation& invocation) {
   validate->add_option("profiles", options->profiles_path, "Profiles file (HDF5)")->required();
   validate->add_option("--rheology", options->rheology_path, "Rheology file (JSON)")->required();
   validate->add_flag("--json", options->json, "Print one JSON object instead of a table");
-  validate->add_option("--max-error", options->max_error, "Exit non-zero if the cross-section vx error exceeds this");
+  validate->add_option("--max-error", options->max_error,
+                       "Exit with code 5 if the cross-section vx error (vx_rel_l2) exceeds this");
   validate->callback([options, invocation] { run_validate(*options, invocation); });
 }
 

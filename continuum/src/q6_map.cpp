@@ -57,10 +57,26 @@ Q6Source q6_from_map(Eigen::VectorXd y, Eigen::VectorXd z, io::SectionMap values
   return s;
 }
 
-Q6Source q6_from_profiles(const std::string& path) {
-  io::Profiles p = io::read_profiles(path);
-  return q6_from_map(p.y, p.z, p.field("q6"), path);
+Q6Source q6_from_profile_map(const io::Profiles& p) {
+  io::SectionMap q6 = p.field("q6");
+  // Bins without a q6 (empty bins above the surface, or no particle with in-layer neighbours)
+  // take the nearest measured value of their column, searching downwards first.
+  const Eigen::Index ny = q6.rows();
+  for (Eigen::Index k = 0; k < q6.cols(); ++k) {
+    for (Eigen::Index i = 0; i < ny; ++i) {
+      if (std::isfinite(q6(i, k))) continue;
+      for (Eigen::Index d = 1; d < 2 * ny; ++d) {
+        Eigen::Index below = i - d, above = i + d;
+        if (below >= 0 && std::isfinite(p.field("q6")(below, k))) { q6(i, k) = p.field("q6")(below, k); break; }
+        if (above < ny && std::isfinite(p.field("q6")(above, k))) { q6(i, k) = p.field("q6")(above, k); break; }
+      }
+    }
+  }
+  if (!q6.allFinite()) throw Error(p.scene.source + ": a column of the q6 map has no measured value", ErrorKind::bad_input);
+  return q6_from_map(p.y, p.z, q6, p.scene.source);
 }
+
+Q6Source q6_from_profiles(const std::string& path) { return q6_from_profile_map(io::read_profiles(path)); }
 
 io::SectionMap q6_on_grid(const Q6Source& q6, const CrossSectionGrid& grid) {
   io::SectionMap out(grid.ny(), grid.nz());

@@ -6,6 +6,7 @@
 
 #include "granflow/continuum/cross_section_grid.hpp"
 #include "granflow/io/hdf5_file.hpp"
+#include "granflow/io/profiles_file.hpp"
 
 namespace granflow::continuum {
 
@@ -19,7 +20,9 @@ struct Q6Source {
 };
 
 Q6Source uniform_q6(double q6);
-// The /mean/q6 map of a profiles file; throws naming the file if it has none or it is not finite.
+// The /mean/q6 map of profiles; bins without a value (empty, above the surface) take the
+// nearest measured value of their column. Throws naming the file if it has no q6 map.
+Q6Source q6_from_profile_map(const io::Profiles& profiles);
 Q6Source q6_from_profiles(const std::string& path);
 Q6Source q6_from_map(Eigen::VectorXd y, Eigen::VectorXd z, io::SectionMap values, std::string source);
 

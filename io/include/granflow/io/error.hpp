@@ -11,6 +11,7 @@ enum class ErrorKind {
   not_available,  // the command or option exists in the contract but is not built yet
   no_solution,    // the physics has no answer (no steady state, ill-posed local model)
   internal,       // a library or solver failed unexpectedly
+  check_failed,   // a requested check did not pass (e.g. validate --max-error)
 };
 
 class Error : public std::runtime_error {

@@ -1,0 +1,25 @@
+#pragma once
+// One DEM-vs-continuum validation as validate and demo run it: the profile's own scene predicted
+// with the profile's q6 map, compared with the DEM; and its table and JSON forms.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "granflow/continuum/prediction.hpp"
+#include "granflow/continuum/validation.hpp"
+#include "granflow/fitting/rheology.hpp"
+#include "granflow/io/profiles_file.hpp"
+
+namespace granflow::cli {
+
+struct ValidationRun {
+  continuum::Prediction prediction;
+  continuum::ValidationReport report;
+};
+
+ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::Rheology& rheology);
+nlohmann::json validation_json(const ValidationRun& run);
+void print_validation_table(const std::vector<std::pair<std::string, ValidationRun>>& runs);
+
+}  // namespace granflow::cli
