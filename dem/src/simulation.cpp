@@ -159,9 +159,7 @@ void Simulation::forces(int t, double* __restrict fx, double* __restrict fy, dou
       g.rsq = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
       g.radsum = ri + rad[j];
       if (g.rsq >= g.radsum * g.radsum) {
-        if constexpr (kFriction) {
-          if (e.shear[0] != 0.0 || e.shear[1] != 0.0 || e.shear[2] != 0.0) e.shear[0] = e.shear[1] = e.shear[2] = 0.0;
-        }
+        if constexpr (kFriction) e.shear[0] = e.shear[1] = e.shear[2] = 0.0;  // not touching: no history
         continue;
       }
       const double rj = rad[j];
@@ -355,16 +353,11 @@ void Simulation::run_steps(std::int64_t n) {
         else forces<false, false>(t, fx, fy, fz, tx, ty, tz);
       }
       if (team > 1) sync->arrive_and_wait();
-      // Sum the buffers in thread order, add gravity, second half kick (and the next step's
-      // first kick and drift).
-      const bool more = step_index + 1 < n;
-      double next_max_sq = 0.0;
-      for (std::size_t i = begin; i < end; ++i) {
-        double sfx, sfy, sfz, stx, sty, stz;
-        if (team == 1) {
-          sfx = s.fx[i], sfy = s.fy[i], sfz = s.fz[i], stx = s.tx[i], sty = s.ty[i], stz = s.tz[i];
-        } else {
-          sfx = sfy = sfz = stx = sty = stz = 0.0;
+      // Sum the buffers in thread order (several threads), add gravity, second half kick, and
+      // (except after the batch's last step) the next step's first kick and drift.
+      if (team > 1) {
+        for (std::size_t i = begin; i < end; ++i) {
+          double sfx = 0.0, sfy = 0.0, sfz = 0.0, stx = 0.0, sty = 0.0, stz = 0.0;
           for (int u = 0; u < team; ++u) {
             const auto uu = static_cast<std::size_t>(u);
             if (static_cast<std::int32_t>(i) < list_.thread_begin[uu] || static_cast<std::int32_t>(i) >= list_.thread_write_end[uu])
@@ -373,19 +366,29 @@ void Simulation::run_steps(std::int64_t n) {
             sfx += bu[i], sfy += bu[count + i], sfz += bu[2 * count + i];
             stx += bu[3 * count + i], sty += bu[4 * count + i], stz += bu[5 * count + i];
           }
+          s.fx[i] = sfx, s.fy[i] = sfy, s.fz[i] = sfz, s.tx[i] = stx, s.ty[i] = sty, s.tz[i] = stz;
         }
+      }
+      auto second_kick = [&](std::size_t i) {
         const double m = s.mass[i];
-        sfx += m * gx, sfy += m * gy, sfz += m * gz;
-        s.fx[i] = sfx, s.fy[i] = sfy, s.fz[i] = sfz, s.tx[i] = stx, s.ty[i] = sty, s.tz[i] = stz;
+        s.fx[i] += m * gx, s.fy[i] += m * gy, s.fz[i] += m * gz;
         const double a = half_dt * s.inv_mass[i];
-        s.vx[i] += a * sfx;
-        s.vy[i] += a * sfy;
-        s.vz[i] += a * sfz;
+        s.vx[i] += a * s.fx[i];
+        s.vy[i] += a * s.fy[i];
+        s.vz[i] += a * s.fz[i];
         const double bi = half_dt * s.inv_inertia[i];
-        s.wx[i] += bi * stx;
-        s.wy[i] += bi * sty;
-        s.wz[i] += bi * stz;
-        if (more) next_max_sq = std::max(next_max_sq, kick_and_drift(i));
+        s.wx[i] += bi * s.tx[i];
+        s.wy[i] += bi * s.ty[i];
+        s.wz[i] += bi * s.tz[i];
+      };
+      double next_max_sq = 0.0;
+      if (step_index + 1 < n) {
+        for (std::size_t i = begin; i < end; ++i) {
+          second_kick(i);
+          next_max_sq = std::max(next_max_sq, kick_and_drift(i));
+        }
+      } else {
+        for (std::size_t i = begin; i < end; ++i) second_kick(i);
       }
       max_sq = next_max_sq;
     }
