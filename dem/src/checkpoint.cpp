@@ -93,6 +93,7 @@ void write_checkpoint(const std::string& path, const Simulation& sim, const Chec
     out.write("/neighbours/base_image", bimage);
     out.write("/neighbours/base_shear", bshear, 3);
     out.write("/neighbours/thread_begin", widen(n.thread_begin));
+    out.write("/neighbours/thread_write_begin", widen(n.thread_write_begin));
     out.write("/neighbours/thread_write_end", widen(n.thread_write_end));
     out.write("/neighbours/x0", n.x0), out.write("/neighbours/y0", n.y0), out.write("/neighbours/z0", n.z0);
     out.attribute("/neighbours", "skin", n.skin);
@@ -160,8 +161,10 @@ LoadedCheckpoint read_checkpoint(const std::string& path, int threads) {
     n.base_pairs.push_back({static_cast<std::int32_t>(bk[a]), static_cast<std::int32_t>(bimage[a]),
                             {bshear[3 * a], bshear[3 * a + 1], bshear[3 * a + 2]}});
   n.thread_begin = narrow(in.read_integers("/neighbours/thread_begin"));
+  n.thread_write_begin = narrow(in.read_integers("/neighbours/thread_write_begin"));
   n.thread_write_end = narrow(in.read_integers("/neighbours/thread_write_end"));
-  if (n.thread_begin.empty() || n.thread_write_end.size() + 1 != n.thread_begin.size())
+  if (n.thread_begin.empty() || n.thread_write_end.size() + 1 != n.thread_begin.size() ||
+      n.thread_write_begin.size() != n.thread_write_end.size())
     throw Error(path + ": checkpoint thread ranges are inconsistent");
   n.x0 = in.read_doubles("/neighbours/x0"), n.y0 = in.read_doubles("/neighbours/y0"), n.z0 = in.read_doubles("/neighbours/z0");
   n.skin = in.read_number("/neighbours", "skin");

@@ -242,13 +242,17 @@ void NeighbourList::build(ParticleState& state, const BumpyBase& base, double Lx
     while (t < t_count && work >= total * t / t_count) thread_begin[static_cast<std::size_t>(t++)] = static_cast<std::int32_t>(i);
   }
 
+  thread_write_begin.assign(static_cast<std::size_t>(t_count), 0);
   thread_write_end.assign(static_cast<std::size_t>(t_count), 0);
   for (int u = 0; u < t_count; ++u) {
     const std::size_t lo = static_cast<std::size_t>(thread_begin[static_cast<std::size_t>(u)]);
     const std::size_t hi = static_cast<std::size_t>(thread_begin[static_cast<std::size_t>(u) + 1]);
-    std::int32_t write_end = static_cast<std::int32_t>(hi);
-    for (std::int32_t a = pair_offset[lo]; a < pair_offset[hi]; ++a)
+    std::int32_t write_begin = static_cast<std::int32_t>(lo), write_end = static_cast<std::int32_t>(hi);
+    for (std::int32_t a = pair_offset[lo]; a < pair_offset[hi]; ++a) {
+      write_begin = std::min(write_begin, pairs[static_cast<std::size_t>(a)].j);
       write_end = std::max(write_end, pairs[static_cast<std::size_t>(a)].j + 1);
+    }
+    thread_write_begin[static_cast<std::size_t>(u)] = write_begin;
     thread_write_end[static_cast<std::size_t>(u)] = write_end;
   }
 

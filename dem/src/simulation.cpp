@@ -340,7 +340,7 @@ void Simulation::run_steps(std::int64_t n) {
       double* ty = team == 1 ? s.ty : b + 4 * count;
       double* tz = team == 1 ? s.tz : b + 5 * count;
       if (!single) {  // only the part of the buffer this thread writes
-        const std::size_t lo = static_cast<std::size_t>(list_.thread_begin[static_cast<std::size_t>(t)]);
+        const std::size_t lo = static_cast<std::size_t>(list_.thread_write_begin[static_cast<std::size_t>(t)]);
         const std::size_t hi = static_cast<std::size_t>(list_.thread_write_end[static_cast<std::size_t>(t)]);
         std::fill(fx + lo, fx + hi, 0.0), std::fill(fy + lo, fy + hi, 0.0), std::fill(fz + lo, fz + hi, 0.0);
         std::fill(tx + lo, tx + hi, 0.0), std::fill(ty + lo, ty + hi, 0.0), std::fill(tz + lo, tz + hi, 0.0);
@@ -360,7 +360,8 @@ void Simulation::run_steps(std::int64_t n) {
           double sfx = 0.0, sfy = 0.0, sfz = 0.0, stx = 0.0, sty = 0.0, stz = 0.0;
           for (int u = 0; u < team; ++u) {
             const auto uu = static_cast<std::size_t>(u);
-            if (static_cast<std::int32_t>(i) < list_.thread_begin[uu] || static_cast<std::int32_t>(i) >= list_.thread_write_end[uu])
+            if (static_cast<std::int32_t>(i) < list_.thread_write_begin[uu] ||
+                static_cast<std::int32_t>(i) >= list_.thread_write_end[uu])
               continue;  // thread u wrote nothing here
             const double* bu = buffers_[uu].data();
             sfx += bu[i], sfy += bu[count + i], sfz += bu[2 * count + i];

@@ -92,7 +92,9 @@ TEST(Determinism, SameSeedSameThreadsSameResult) {
 
 TEST(Determinism, ThreadsAgreeWithOneThreadToRoundOff) {
   // Different thread counts sum forces in a different order: equal to round-off at first,
-  // diverging only through the chaos of the flow; 200 steps after the same state keep them close.
+  // diverging only through the chaos of the flow; 200 steps after the same state keep every
+  // particle within 1e-9. (This caught per-thread force buffers that missed partners across
+  // the periodic boundary.)
   Simulation one = flowing(1);
   Simulation two = one;
   two.set_threads(2);
@@ -107,6 +109,7 @@ TEST(Determinism, ThreadsAgreeWithOneThreadToRoundOff) {
   for (std::size_t i = 0; i < p.size(); ++i)
     worst = std::max(worst, std::fabs(p.vx[i] - q.vx[index_in_two[static_cast<std::size_t>(p.id[i])]]));
   EXPECT_LT(worst, 1e-9);
+  EXPECT_NEAR(two.flow_rate(), one.flow_rate(), 1e-9 * std::fabs(one.flow_rate()));
 }
 
 }  // namespace

@@ -109,7 +109,7 @@ TEST(ContactLaw, CoulombLimitTruncatesTheHistory) {
   ContactLaw law;
   law.damping_factor = restitution_damping_factor(0.88);
   ContactGeometry g{};
-  g.dx = 0.99, g.rsq = 0.99 * 0.99, g.radsum = 1.0, g.m_eff = 0.5;
+  g.dx = 0.99, g.rsq = 0.99 * 0.99, g.radsum = 1.0, g.sqrt_m_eff = std::sqrt(0.5);
   g.vy = g.py = 1.0;  // sliding fast along y
   double shear[3] = {0.0, 0.5, 0.0};
   const ContactForce f = l3_contact_force<true>(law, g, 1e-4, shear, true);
@@ -117,7 +117,7 @@ TEST(ContactLaw, CoulombLimitTruncatesTheHistory) {
   const double ft = std::hypot(f.fy, f.fz);
   EXPECT_NEAR(ft, law.mu * fn, 1e-9 * fn);
   // The truncated history alone reproduces the limited force: −kt Δs − γt m_eff v_t = F_t.
-  const double c_t = law.gamma_t_over_gamma_n * law.damping_factor * std::sqrt(law.kn * g.m_eff);
+  const double c_t = law.gamma_t_over_gamma_n * law.damping_factor * std::sqrt(law.kn * 0.5);
   EXPECT_NEAR(-(law.kt * shear[1] + c_t * g.vy), f.fy, 1e-9 * fn);
   EXPECT_EQ(shear[0], 0.0);  // stays in the tangent plane (normal along x)
 }

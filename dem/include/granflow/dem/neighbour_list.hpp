@@ -45,9 +45,10 @@ class NeighbourList {
   std::vector<BaseEntry> base_pairs;
   // Particle ranges with equal work, one per thread: [thread_begin[t], thread_begin[t+1]).
   std::vector<std::int32_t> thread_begin;
-  // The particles thread t's forces touch: [thread_begin[t], thread_write_end[t]) (in cell
-  // order a partner j is always above i, and within about one layer of cells).
-  std::vector<std::int32_t> thread_write_end;
+  // The particles thread t's forces touch: [thread_write_begin[t], thread_write_end[t]) (in
+  // cell order a partner is within about one layer of cells of i; above i, except across the
+  // periodic x boundary, where it can be at the start of i's row of cells).
+  std::vector<std::int32_t> thread_write_begin, thread_write_end;
   // Positions at the rebuild, for the displacement test.
   std::vector<double> x0, y0, z0;
   double skin = 0.0;

@@ -12,7 +12,9 @@ struct SettleOptions {
   double check_interval = 0.5;                 // simulated time between checks
   double min_time = 2.0;
   double max_time = 100.0;
-  double relax_time = 0.5;                     // with the production law afterwards
+  double relax_time = 3.0;                     // with the production law afterwards: the stiffer
+                                               // springs release the soft overlaps (KE/N peaks
+                                               // at 0.03, then decays to 2e-4 in 2.5 time units)
   double softening = 10.0;                     // kn and kt divided by this while settling
   double dt_factor = 3.0;                      // dt multiplied by this while settling
 };
