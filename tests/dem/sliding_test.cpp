@@ -41,8 +41,8 @@ TEST(Sliding, CoulombDecelerationThenRollingWithoutSlip) {
   for (std::size_t k = 0; k < t.size(); ++k) st += t[k], sv += v[k], stt += t[k] * t[k], stv += t[k] * v[k];
   const double slope = (n * stv - st * sv) / (n * stt - st * st);
   EXPECT_NEAR(-slope, mu * g, 0.02 * mu * g);
-  // Rolling: v = ω r (the spin axis is −y... ω_y r = v_x for a sphere above the plane) and
-  // v = 5/7 v0; the tangential spring leaves a slip of order (γt/kt)·(rolling friction) ≈ 0.
+  // Rolling on the plane below it, the contact point is at rest: v_x = ω_y r, and v = 5/7 v0.
+  // (The tangential spring holds a small elastic tangential displacement, not a slip.)
   EXPECT_NEAR(p.vx[0], 5.0 / 7.0 * v0, 0.01 * v0);
   EXPECT_NEAR(p.wy[0] * r, p.vx[0], 1e-3 * p.vx[0]);
 }
