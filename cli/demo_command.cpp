@@ -47,12 +47,15 @@ struct StateResult {
   bool fitted = false;
 };
 
+// A state is fitted only with enough bins to determine its six parameters from more than noise.
+constexpr std::size_t kDemoMinBins = 20;
+
 StateResult fit_state(const std::string& name, const fitting::FitData& bins, const fitting::RheologyParameters& paper) {
   StateResult r;
   r.standard_error.fill(NAN);
   fitting::FitOptions options;
   r.n_points = bins.size();
-  if (bins.size() < options.min_points) {
+  if (bins.size() < kDemoMinBins) {
     r.parameters = paper;
     return r;
   }
@@ -86,7 +89,7 @@ void print_comparison(const StateResult& dis, const StateResult& ord, const fitt
   row("ordered", ord, paper.ordered);
   if (!dis.fitted || !ord.fitted)
     std::printf("* too few bins of this state in the shipped data to fit (%zu needed): the paper's values are used\n",
-                fitting::FitOptions{}.min_points);
+                kDemoMinBins);
 }
 
 void run_demo() {
@@ -127,18 +130,23 @@ void run_demo() {
   for (std::size_t r = 0; r < runs.size(); ++r)
     validations.emplace_back(paths[r].stem().string(), validate_profiles(runs[r], fitted));
   print_validation_table(validations);
+  std::printf("\nthe same with the paper's Table I rheology, for comparison\n");
+  std::vector<std::pair<std::string, ValidationRun>> with_paper;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    with_paper.emplace_back(paths[r].stem().string(), validate_profiles(runs[r], paper.rheology));
+  print_validation_table(with_paper);
 
   // 4. Figures.
   std::vector<ProfileRun> series;
   for (std::size_t r = 0; r < runs.size(); ++r)
-    series.push_back({paths[r].stem().string(), &runs[r], &validations[r].second.prediction.field});
+    series.push_back({run_label(runs[r]), &runs[r], &validations[r].second.prediction.field});
   std::vector<RheologyPoint> points;
   for (const fitting::FitBin& b : selection.flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
   std::vector<std::string> figures = {centreline_profiles_figure(series, out.string()),
                                       rheology_figure(points, fitted, rules.disordered_q6_max, rules.ordered_q6_min, out.string()),
                                       parity_figure(points, fitted, rules.disordered_q6_max, rules.ordered_q6_min, out.string())};
   for (std::size_t r = 0; r < runs.size(); ++r)
-    figures.push_back(cross_section_figure(series[r], out.string(), "cross_section_" + series[r].label));
+    figures.push_back(cross_section_figure(series[r], out.string(), "cross_section_" + paths[r].stem().string()));
   std::printf("\nfigures (PNG, with their gnuplot scripts) in %s:\n", out.c_str());
   for (const auto& f : figures) std::printf("  %s\n", fs::path(f).filename().c_str());
 }

@@ -32,6 +32,13 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
+std::string run_label(const io::Profiles& p) {
+  std::ostringstream s;
+  s << "{/Symbol m}_{pw} = " << p.scene.channel.wall_friction << ", N = " << p.scene.particles.count
+    << ", {/Symbol b} = " << p.scene.channel.inclination_deg;
+  return s.str();
+}
+
 std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, const std::string& folder) {
   GnuplotFigure fig(1400, 420);
   std::ostringstream plot[4];

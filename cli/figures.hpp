@@ -25,6 +25,9 @@ struct RheologyPoint {
   double I, mu, phi, q6;
 };
 
+// "μpw = 0.1, N = 4500, β = 28" in gnuplot's enhanced text, for keys and titles.
+std::string run_label(const io::Profiles& profiles);
+
 std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, const std::string& folder);
 std::string cross_section_figure(const ProfileRun& run, const std::string& folder, const std::string& name);
 std::string rheology_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,

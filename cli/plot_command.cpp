@@ -35,12 +35,6 @@ std::vector<io::Field> read_fields(const std::vector<std::string>& paths, std::s
   return out;
 }
 
-std::string label_of(const io::Profiles& p) {
-  std::ostringstream s;
-  s << "{/Symbol m}_{pw} = " << p.scene.channel.wall_friction << ", N = " << p.scene.particles.count
-    << ", {/Symbol b} = " << p.scene.channel.inclination_deg;
-  return s.str();
-}
 
 }  // namespace
 
@@ -59,7 +53,7 @@ void add_plot_command(CLI::App& app, const Invocation&) {
     auto runs = read_all(o->profiles);
     auto fields = read_fields(o->fields, runs.size());
     std::vector<ProfileRun> series;
-    for (std::size_t r = 0; r < runs.size(); ++r) series.push_back({label_of(runs[r]), &runs[r], fields.empty() ? nullptr : &fields[r]});
+    for (std::size_t r = 0; r < runs.size(); ++r) series.push_back({run_label(runs[r]), &runs[r], fields.empty() ? nullptr : &fields[r]});
     std::cout << centreline_profiles_figure(series, o->folder) << "\n";
   });
   CLI::App* section = plot->add_subcommand("section", "Cross-section maps of q6 and vx, DEM beside continuum (Fig. 4)");
@@ -69,7 +63,7 @@ void add_plot_command(CLI::App& app, const Invocation&) {
   section->callback([o] {
     auto runs = read_all(o->profiles);
     auto fields = read_fields(o->fields, 1);
-    std::cout << cross_section_figure({label_of(runs[0]), &runs[0], fields.empty() ? nullptr : &fields[0]}, o->folder,
+    std::cout << cross_section_figure({run_label(runs[0]), &runs[0], fields.empty() ? nullptr : &fields[0]}, o->folder,
                                       "cross_section")
               << "\n";
   });

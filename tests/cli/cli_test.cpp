@@ -12,7 +12,6 @@
 namespace {
 
 using ::testing::HasSubstr;
-using ::testing::StartsWith;
 
 struct Result {
   int exit_code;
@@ -84,10 +83,5 @@ TEST(Cli, BadRheologyFileIsNamed) {
   EXPECT_EQ(r.output, "granflow: " + dir.file("none.json") + ": cannot open rheology file\n");
 }
 
-TEST(Cli, DemoRunsWithoutArguments) {
-  Result r = run("demo");
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, StartsWith("granflow demo"));
-}
 
 }  // namespace

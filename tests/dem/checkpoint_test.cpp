@@ -57,7 +57,7 @@ TEST(Checkpoint, RestartContinuesBitIdenticallyWithOneThread) {
   Simulation uninterrupted = flowing(1);
   const std::string path = folder.file("state.h5");
   io::Scene s = scene();
-  write_checkpoint(path, uninterrupted, {&s, nullptr, {{"stage", "flowing"}}});
+  write_checkpoint(path, uninterrupted, {&s, nullptr, {{"stage", "flowing"}}, {}});
   uninterrupted.step(1500);  // spans several rebuilds
 
   LoadedCheckpoint loaded = read_checkpoint(path, 1);

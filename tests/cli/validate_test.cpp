@@ -1,0 +1,76 @@
+// granflow validate and granflow demo end to end on the shipped data.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "../io/test_files.hpp"
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Result {
+  int exit_code;
+  std::string output;
+};
+
+Result run(const std::string& arguments, bool with_stderr = true) {
+  std::string command = std::string(GRANFLOW_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+const std::string kProfiles = GRANFLOW_SOURCE_DATA "/profiles/quick_b26_n1500_mupw0.0001.h5";
+const std::string kTable1 = GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json";
+
+TEST(Validate, JsonHasTheContractsMeasures) {
+  Result r = run("validate " + kProfiles + " --rheology " + kTable1 + " --json", false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  nlohmann::json j = nlohmann::json::parse(r.output);
+  for (const char* key : {"vx_rel_l2", "centreline_rel_l2", "flow_rate_rel_error", "phi_rel_l2", "fixed_bed_dem",
+                          "fixed_bed_continuum"})
+    ASSERT_TRUE(j.contains(key)) << key;
+  EXPECT_GT(j["vx_rel_l2"].get<double>(), 0.0);
+  EXPECT_LT(j["vx_rel_l2"].get<double>(), 1.0);
+  EXPECT_GT(j["flowing_bins"].get<int>(), 50);
+}
+
+TEST(Validate, MaxErrorFailsWithItsOwnExitCode) {
+  Result r = run("validate " + kProfiles + " --rheology " + kTable1 + " --max-error 1e-6");
+  EXPECT_EQ(r.exit_code, 5);
+  EXPECT_THAT(r.output, HasSubstr("exceeds --max-error"));
+  EXPECT_EQ(run("validate " + kProfiles + " --rheology " + kTable1 + " --max-error 10").exit_code, 0);
+}
+
+TEST(Validate, MissingProfilesFileIsNamed) {
+  Result r = run("validate /nonexistent.h5 --rheology " + kTable1);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.output, "granflow: /nonexistent.h5: no such file\n");
+}
+
+TEST(Demo, RunsThePipelineAndWritesTheFigures) {
+  granflow::testing::ScratchFolder dir;
+  // The demo writes into ./granflow-demo; run it from the scratch folder.
+  std::string command = "cd " + dir.file("") + " && " + GRANFLOW_BINARY + " demo 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  int status = pclose(pipe);
+  ASSERT_EQ(WEXITSTATUS(status), 0) << output;
+  EXPECT_THAT(output, HasSubstr("the paper's Table I"));
+  EXPECT_THAT(output, HasSubstr("vx L2"));
+  for (const char* name : {"centreline_profiles.png", "rheology_mu_phi_I.png", "rheology_parity.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir.file("granflow-demo/") + name)) << name;
+}
+
+}  // namespace
