@@ -17,10 +17,11 @@ void note_method(SolverStats& stats, const std::string& used) {
 
 // The steady state at frozen φ and ε by the chosen method.
 void steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
-                  SolverStats& stats) {
+                  SolverStats& stats, std::unique_ptr<KinsolSteadySolver>& newton) {
   SteadyTolerance tolerance{options.tolerance, 200};
+  if (!newton || &newton->problem() != &problem) newton = std::make_unique<KinsolSteadySolver>(problem);
   if (options.method != "cvode") {
-    if (kinsol_steady_solve(problem, u, tolerance, stats)) {
+    if (newton->solve(u, tolerance, stats)) {
       note_method(stats, "kinsol");
       return;
     }
@@ -39,13 +40,13 @@ void steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, const Cont
     u = v;
     return;
   }
-  if (options.method == "auto" && kinsol_steady_solve(problem, v, tolerance, stats)) {
+  if (options.method == "auto" && newton->solve(v, tolerance, stats)) {
     u = v;
     return;
   }
   std::ostringstream s;
   s << "no steady state found: neither Newton nor time integration reached a steady flow at regularisation "
-    << problem.epsilon() << " (the flow keeps accelerating or the solver cannot follow it)";
+    << problem.epsilon() << " (" << stats.last_failure << ")";
   throw Error(s.str(), ErrorKind::no_solution);
 }
 
@@ -60,9 +61,11 @@ double solid_flow_rate(const MomentumBalance& problem, const Eigen::VectorXd& u)
 }
 
 void solve_level(MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
-                 SolverStats& stats) {
+                 SolverStats& stats, std::unique_ptr<KinsolSteadySolver>* newton) {
+  std::unique_ptr<KinsolSteadySolver> own;
+  std::unique_ptr<KinsolSteadySolver>& solver = newton ? *newton : own;
   for (int iteration = 0; iteration < options.max_phi_iterations; ++iteration) {
-    steady_solve(problem, u, options, stats);
+    steady_solve(problem, u, options, stats, solver);
     ++stats.phi_iterations;
     Eigen::VectorXd phi = problem.phi_from_flow(u.data());
     double change = (phi - problem.phi()).cwiseAbs().maxCoeff();
@@ -81,9 +84,10 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
   const double target = options.regularisation > 0.0 ? options.regularisation : options.epsilon_min;
   double epsilon = std::max(options.epsilon_start, target);
   double previous_q = 0.0;
+  std::unique_ptr<KinsolSteadySolver> newton;
   for (int level = 0;; ++level) {
     problem.set_regularisation(epsilon, epsilon * problem.spec().d);  // δ = ε d
-    solve_level(problem, u, options, result.stats);
+    solve_level(problem, u, options, result.stats, &newton);
     ++result.stats.continuation_steps;
     double q = solid_flow_rate(problem, u);
     result.epsilon = epsilon;

@@ -3,6 +3,7 @@
 #include <cvode/cvode.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "granflow/continuum/kinsol_steady_solver.hpp"
 #include "sundials_support.hpp"
@@ -68,12 +69,20 @@ class Integrator {
   bool step(double t_out) {
     double t = 0.0;
     int flag = CVode(mem_, t_out, y_.v, &t, CV_NORMAL);
+    last_flag_ = flag;
+    last_time_ = t;
     if (flag == CV_CONV_FAILURE || flag == CV_ERR_FAILURE || flag == CV_TOO_MUCH_WORK || flag == CV_RHSFUNC_FAIL ||
         flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR || flag == CV_LSETUP_FAIL ||
         flag == CV_LSOLVE_FAIL || flag == CV_TOO_CLOSE)
       return false;
     detail::check_flag(flag, "CVode");
     return true;
+  }
+  std::string failure() const {
+    char* name = CVodeGetReturnFlagName(last_flag_);  // allocated by CVODE
+    std::string text = std::string("CVODE stopped at t = ") + std::to_string(last_time_) + ": " + (name ? name : "?");
+    std::free(name);
+    return text;
   }
   Eigen::VectorXd state() const { return Eigen::Map<const Eigen::VectorXd>(y_.data(), data_.inverse_inertia.size()); }
 
@@ -96,6 +105,8 @@ class Integrator {
   detail::JacobianSystem system_;
   CvodeData data_;
   void* mem_ = nullptr;
+  int last_flag_ = 0;
+  double last_time_ = 0.0;
 };
 
 // An absolute velocity tolerance: the free-fall velocity over the depth, √(g sin β H), times rtol.
@@ -142,7 +153,10 @@ bool cvode_steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, cons
   // bed's viscosity μP/ε turns the integrator's velocity error into residuals far above any
   // force tolerance, so the time integration is judged on the velocity it integrates.
   while (t_out <= t_max) {
-    if (!integrator.step(t_out)) break;
+    if (!integrator.step(t_out)) {
+      stats.last_failure = integrator.failure();
+      break;
+    }
     Eigen::VectorXd next = integrator.state();
     double change = (next - state).cwiseAbs().maxCoeff() / std::max(next.cwiseAbs().maxCoeff(), 1e-300);
     state = next;
@@ -152,6 +166,7 @@ bool cvode_steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, cons
     }
     t_out *= 2.0;
   }
+  if (!converged && stats.last_failure.empty()) stats.last_failure = "CVODE did not settle by t = " + std::to_string(t_max);
   integrator.add_stats(stats);
   if (state.allFinite()) u = state;
   return converged;

@@ -3,6 +3,8 @@
 #include <kinsol/kinsol.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "sundials_support.hpp"
 
@@ -30,6 +32,13 @@ int jacobian_fn(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vecto
 
 void quiet(int, const char*, const char*, char*, void*) {}  // library code never prints
 
+std::string flag_name(int flag) {
+  char* name = KINGetReturnFlagName(flag);  // allocated by KINSOL
+  std::string text = name ? name : "?";
+  std::free(name);
+  return text;
+}
+
 struct KinsolMemory {
   void* mem = nullptr;
   explicit KinsolMemory(SUNContext ctx) : mem(detail::check_pointer(KINCreate(ctx), "KINCreate")) {}
@@ -53,39 +62,60 @@ double scaled_residual_norm(const MomentumBalance& problem, const Eigen::VectorX
   return norm;
 }
 
-bool kinsol_steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, const SteadyTolerance& tolerance,
-                         SolverStats& stats) {
-  using detail::check_flag;
-  const sunindextype n = problem.size();
+struct KinsolSteadySolver::Impl {
+  const MomentumBalance& problem;
   detail::Context context;
-  detail::Vector y(n, context.ctx), u_scale(n, context.ctx), f_scale(n, context.ctx);
-  for (sunindextype i = 0; i < n; ++i) y.data()[i] = u[i];
+  detail::Vector y, u_scale, f_scale;
+  detail::JacobianSystem system;
+  KinsolData data;
+  KinsolMemory kin;
+
+  explicit Impl(const MomentumBalance& p)
+      : problem(p),
+        y(p.size(), context.ctx),
+        u_scale(p.size(), context.ctx),
+        f_scale(p.size(), context.ctx),
+        system(p, y.v, context.ctx),
+        data{&p, &system},
+        kin(context.ctx) {
+    using detail::check_flag;
+    const auto n = static_cast<double>(p.size());
+    check_flag(KINSetErrHandlerFn(kin.mem, quiet, nullptr), "KINSetErrHandlerFn");
+    check_flag(KINInit(kin.mem, residual_fn, y.v), "KINInit");
+    check_flag(KINSetUserData(kin.mem, &data), "KINSetUserData");
+    check_flag(KINSetLinearSolver(kin.mem, system.solver, system.A), "KINSetLinearSolver");
+    check_flag(KINSetJacFn(kin.mem, jacobian_fn), "KINSetJacFn");
+    check_flag(KINSetScaledStepTol(kin.mem, 1e-14), "KINSetScaledStepTol");
+    check_flag(KINSetMaxSetupCalls(kin.mem, 1), "KINSetMaxSetupCalls");  // exact Newton: J every step
+    check_flag(KINSetMaxNewtonStep(kin.mem, 1e3 * std::sqrt(n)), "KINSetMaxNewtonStep");
+  }
+};
+
+KinsolSteadySolver::KinsolSteadySolver(const MomentumBalance& problem) : impl_(std::make_unique<Impl>(problem)) {}
+KinsolSteadySolver::~KinsolSteadySolver() = default;
+const MomentumBalance& KinsolSteadySolver::problem() const { return impl_->problem; }
+
+bool KinsolSteadySolver::solve(Eigen::VectorXd& u, const SteadyTolerance& tolerance, SolverStats& stats) {
+  using detail::check_flag;
+  Impl& m = *impl_;
+  const MomentumBalance& problem = m.problem;
+  const sunindextype n = problem.size();
+  for (sunindextype i = 0; i < n; ++i) m.y.data()[i] = u[i];
   const auto& s = problem.spec();
   double u_ref = std::max(u.cwiseAbs().maxCoeff(), 1e-8);
   for (sunindextype i = 0; i < n; ++i) {
-    u_scale.data()[i] = 1.0 / u_ref;
-    f_scale.data()[i] = 1.0 / (s.rho_p * problem.phi()[i] * s.g_sin);  // residual per local weight
+    m.u_scale.data()[i] = 1.0 / u_ref;
+    m.f_scale.data()[i] = 1.0 / (s.rho_p * problem.phi()[i] * s.g_sin);  // residual per local weight
   }
-  detail::JacobianSystem system(problem, y.v, context.ctx);
-  KinsolData data{&problem, &system};
-  KinsolMemory kin(context.ctx);
-  check_flag(KINSetErrHandlerFn(kin.mem, quiet, nullptr), "KINSetErrHandlerFn");
-  check_flag(KINInit(kin.mem, residual_fn, y.v), "KINInit");
-  check_flag(KINSetUserData(kin.mem, &data), "KINSetUserData");
-  check_flag(KINSetLinearSolver(kin.mem, system.solver, system.A), "KINSetLinearSolver");
-  check_flag(KINSetJacFn(kin.mem, jacobian_fn), "KINSetJacFn");
-  check_flag(KINSetFuncNormTol(kin.mem, tolerance.tolerance), "KINSetFuncNormTol");
-  check_flag(KINSetScaledStepTol(kin.mem, 1e-14), "KINSetScaledStepTol");
-  check_flag(KINSetNumMaxIters(kin.mem, tolerance.max_iterations), "KINSetNumMaxIters");
-  check_flag(KINSetMaxSetupCalls(kin.mem, 1), "KINSetMaxSetupCalls");  // exact Newton: J every step
-  check_flag(KINSetMaxNewtonStep(kin.mem, 1e3 * std::sqrt(static_cast<double>(n))), "KINSetMaxNewtonStep");
-  int flag = KINSol(kin.mem, y.v, KIN_LINESEARCH, u_scale.v, f_scale.v);
-  long value = 0;
-  check_flag(KINGetNumNonlinSolvIters(kin.mem, &value), "KINGetNumNonlinSolvIters");
+  check_flag(KINSetFuncNormTol(m.kin.mem, tolerance.tolerance), "KINSetFuncNormTol");
+  check_flag(KINSetNumMaxIters(m.kin.mem, tolerance.max_iterations), "KINSetNumMaxIters");
+  int flag = KINSol(m.kin.mem, m.y.v, KIN_LINESEARCH, m.u_scale.v, m.f_scale.v);
+  long value = 0;  // KINSOL's counters restart with every KINSol call
+  check_flag(KINGetNumNonlinSolvIters(m.kin.mem, &value), "KINGetNumNonlinSolvIters");
   stats.newton_iterations += value;
-  check_flag(KINGetNumFuncEvals(kin.mem, &value), "KINGetNumFuncEvals");
+  check_flag(KINGetNumFuncEvals(m.kin.mem, &value), "KINGetNumFuncEvals");
   stats.residual_evaluations += value;
-  check_flag(KINGetNumJacEvals(kin.mem, &value), "KINGetNumJacEvals");
+  check_flag(KINGetNumJacEvals(m.kin.mem, &value), "KINGetNumJacEvals");
   stats.jacobian_evaluations += value;
   switch (flag) {
     case KIN_SUCCESS:
@@ -103,19 +133,30 @@ bool kinsol_steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, con
     case KIN_FIRST_SYSFUNC_ERR:
     case KIN_REPTD_SYSFUNC_ERR:
       ++stats.kinsol_failures;
+      stats.last_failure = "KINSOL: " + flag_name(flag);
       return false;
     default:
       check_flag(flag, "KINSol");
   }
-  Eigen::VectorXd solution = Eigen::Map<Eigen::VectorXd>(y.data(), n);
+  Eigen::VectorXd solution = Eigen::Map<Eigen::VectorXd>(m.y.data(), n);
   if (!solution.allFinite()) {
     ++stats.kinsol_failures;
+    stats.last_failure = "KINSOL: non-finite iterate";
     return false;
   }
   bool converged = scaled_residual_norm(problem, solution) <= tolerance.tolerance;
-  if (!converged) ++stats.kinsol_failures;
+  if (!converged) {
+    ++stats.kinsol_failures;
+    stats.last_failure = "KINSOL: stopped above the residual tolerance";
+  }
   u = solution;
   return converged;
+}
+
+bool kinsol_steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, const SteadyTolerance& tolerance,
+                         SolverStats& stats) {
+  KinsolSteadySolver solver(problem);
+  return solver.solve(u, tolerance, stats);
 }
 
 }  // namespace granflow::continuum

@@ -10,7 +10,7 @@
 #include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
-#include <Eigen/SparseCore>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -18,6 +18,9 @@
 #include "granflow/io/error.hpp"
 
 namespace granflow::continuum::detail {
+
+// Banded LU up to this half-bandwidth (nz + 1 of the solved grid), KLU beyond.
+constexpr sunindextype kMaxBandwidth = 8;  // set from bench/continuum_bench
 
 // A SUNDIALS flag < 0 is a failure: one line naming the call.
 inline void check_flag(int flag, const char* call) {
@@ -47,29 +50,43 @@ struct Vector {
   double* data() const { return N_VGetArrayPointer(v); }
 };
 
-// The Jacobian matrix and its linear solver: banded (LU) when the bandwidth is small, KLU otherwise.
+// The Jacobian matrix and its linear solver: banded LU when the bandwidth is small, KLU otherwise.
+// For KLU the compressed-sparse-column pattern is built once: jacobian() emits its entries in a
+// fixed order, so entry i always lands in value slot[i] and a fill is a zero and one pass.
 struct JacobianSystem {
   SUNMatrix A = nullptr;
   SUNLinearSolver solver = nullptr;
   bool banded = false;
-  std::vector<Eigen::Triplet<double, sunindextype>> triplets;
+  std::vector<sunindextype> slot, colptr, rowval;
 
   JacobianSystem(const MomentumBalance& problem, N_Vector y, SUNContext ctx) {
     const sunindextype n = problem.size();
     const sunindextype bw = problem.bandwidth();
-    // banded LU measured faster than KLU up to 400 × 100 half-width sections (bench/continuum_bench)
-    banded = bw <= 64;
+    banded = bw <= kMaxBandwidth;
     if (banded) {
       A = check_pointer(SUNBandMatrix(n, bw, bw, ctx), "SUNBandMatrix");
       solver = check_pointer(SUNLinSol_Band(y, A, ctx), "SUNLinSol_Band");
-    } else {
-      // the pattern: rows of the 9-point stencil (fixed, so KLU's symbolic factorisation is reused)
-      Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
-      sunindextype nnz = 0;
-      problem.jacobian(zero.data(), [&](int, int, double) { ++nnz; });
-      A = check_pointer(SUNSparseMatrix(n, n, nnz, CSC_MAT, ctx), "SUNSparseMatrix");
-      solver = check_pointer(SUNLinSol_KLU(y, A, ctx), "SUNLinSol_KLU");
+      return;
     }
+    std::vector<std::pair<sunindextype, sunindextype>> entries;  // (column, row) in emission order
+    Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    problem.jacobian(zero.data(), [&](int r, int c, double) { entries.emplace_back(c, r); });
+    std::vector<std::pair<sunindextype, sunindextype>> pattern = entries;
+    std::sort(pattern.begin(), pattern.end());
+    pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
+    const auto nnz = static_cast<sunindextype>(pattern.size());
+    A = check_pointer(SUNSparseMatrix(n, n, nnz, CSC_MAT, ctx), "SUNSparseMatrix");
+    colptr.assign(n + 1, 0);
+    rowval.resize(nnz);
+    for (sunindextype i = 0; i < nnz; ++i) {
+      rowval[i] = pattern[i].second;
+      ++colptr[pattern[i].first + 1];
+    }
+    for (sunindextype c = 0; c < n; ++c) colptr[c + 1] += colptr[c];
+    slot.resize(entries.size());
+    for (std::size_t i = 0; i < entries.size(); ++i)
+      slot[i] = std::lower_bound(pattern.begin(), pattern.end(), entries[i]) - pattern.begin();
+    solver = check_pointer(SUNLinSol_KLU(y, A, ctx), "SUNLinSol_KLU");
   }
   ~JacobianSystem() {
     if (solver) SUNLinSolFree(solver);
@@ -78,28 +95,22 @@ struct JacobianSystem {
   JacobianSystem(const JacobianSystem&) = delete;
   JacobianSystem& operator=(const JacobianSystem&) = delete;
 
-  // J = scale_c · ∂r/∂u row by row (scale = null: 1), plus shift on the diagonal.
+  // J = row_scale_r · ∂r/∂u (row_scale = null: 1). J is A or a matrix of the same pattern.
   void fill(const MomentumBalance& problem, const double* u, SUNMatrix J, const double* row_scale = nullptr) {
-    const sunindextype n = problem.size();
     if (SUNMatGetID(J) == SUNMATRIX_BAND) {
       check_flag(SUNMatZero(J), "SUNMatZero");
       problem.jacobian(u, [&](int r, int c, double v) { SM_ELEMENT_B(J, r, c) += row_scale ? row_scale[r] * v : v; });
       return;
     }
-    triplets.clear();
-    problem.jacobian(u, [&](int r, int c, double v) { triplets.emplace_back(r, c, row_scale ? row_scale[r] * v : v); });
-    Eigen::SparseMatrix<double, Eigen::ColMajor, sunindextype> m(n, n);
-    m.setFromTriplets(triplets.begin(), triplets.end());
-    m.makeCompressed();
-    if (m.nonZeros() > SM_NNZ_S(J)) throw Error("continuum: Jacobian pattern grew", ErrorKind::internal);
-    sunindextype* colptr = SM_INDEXPTRS_S(J);
-    sunindextype* rowval = SM_INDEXVALS_S(J);
+    // the solvers zero J (indices included, SUNMatZero_Sparse) before asking for it: restore the pattern
+    if (SM_NNZ_S(J) != static_cast<sunindextype>(rowval.size()))
+      throw Error("continuum: Jacobian matrix of another pattern", ErrorKind::internal);
+    std::copy(colptr.begin(), colptr.end(), SM_INDEXPTRS_S(J));
+    std::copy(rowval.begin(), rowval.end(), SM_INDEXVALS_S(J));
     double* values = SM_DATA_S(J);
-    for (sunindextype c = 0; c <= n; ++c) colptr[c] = m.outerIndexPtr()[c];
-    for (sunindextype i = 0; i < m.nonZeros(); ++i) {
-      rowval[i] = m.innerIndexPtr()[i];
-      values[i] = m.valuePtr()[i];
-    }
+    std::fill(values, values + SM_NNZ_S(J), 0.0);
+    std::size_t i = 0;
+    problem.jacobian(u, [&](int r, int, double v) { values[slot[i++]] += row_scale ? row_scale[r] * v : v; });
   }
 };
 

@@ -7,8 +7,10 @@
 // answer's own regularisation error; a given `regularisation` is the final ε instead.
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <string>
 
+#include "granflow/continuum/kinsol_steady_solver.hpp"
 #include "granflow/continuum/momentum_balance.hpp"
 #include "granflow/continuum/solver_stats.hpp"
 
@@ -39,8 +41,9 @@ double solid_flow_rate(const MomentumBalance& problem, const Eigen::VectorXd& u)
 ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::VectorXd& u,
                                            const ContinuationOptions& options);
 
-// One level: the steady state at the problem's current ε with φ(I) converged.
+// One level: the steady state at the problem's current ε with φ(I) converged. A KINSOL set-up
+// for the problem may be passed in to be reused (and is created if null).
 void solve_level(MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
-                 SolverStats& stats);
+                 SolverStats& stats, std::unique_ptr<KinsolSteadySolver>* newton = nullptr);
 
 }  // namespace granflow::continuum

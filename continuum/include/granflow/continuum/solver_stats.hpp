@@ -14,6 +14,7 @@ struct SolverStats {
   int continuation_steps = 0;      // regularisation levels solved
   int phi_iterations = 0;          // φ(I) ↔ P updates
   std::string method;              // "kinsol", "cvode" or "kinsol+cvode"
+  std::string last_failure;        // why the last solver that gave up did ("" if none did)
 };
 
 // A steady solve is converged when max_c |r_c| / (ρp φ_c g sin β) ≤ tolerance (the residual
