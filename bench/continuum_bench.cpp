@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <numbers>
 #include <string>
 
@@ -37,15 +38,29 @@ io::Scene scene_of(double H, const std::string& walls, double mu_w, int ny, int 
   return s;
 }
 
-// The fastest of a few runs (at least 3, until 0.3 s are spent), in seconds.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The fastest of a few runs (at least 3, until 0.3 s are spent), in seconds of wall time and of
+// this thread's CPU time (the machine is shared: CPU time is the steadier of the two).
+struct Timing {
+  double wall = HUGE_VAL, cpu = HUGE_VAL;
+};
 template <class F>
-double best_time(F&& run) {
-  double best = HUGE_VAL, spent = 0.0;
+Timing best_time(F&& run) {
+  Timing best;
+  double spent = 0.0;
   for (int i = 0; i < 50 && (i < 3 || spent < 0.3); ++i) {
     auto t0 = std::chrono::steady_clock::now();
+    double c0 = thread_cpu_seconds();
     run();
+    double cpu = thread_cpu_seconds() - c0;
     double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    best = std::min(best, t);
+    best.wall = std::min(best.wall, t);
+    best.cpu = std::min(best.cpu, cpu);
     spent += t;
   }
   return best;
@@ -60,18 +75,19 @@ void bagnold_table(const fitting::Rheology& r, bool quick) {
     return 2.0 / 3.0 * I_beta * std::sqrt(phi * std::cos(beta)) * (std::pow(H, 1.5) - std::pow(H - y, 1.5));
   };
   std::printf("\n1D Bagnold profile (H = 40, beta = 28 deg, frictionless walls): error = max|u - u_exact| / u_exact(H)\n");
-  std::printf("%-7s %6s %9s %12s %10s %8s %8s\n", "method", "ny", "tolerance", "error", "time [ms]", "Newton", "steps");
+  std::printf("%-7s %6s %9s %12s %10s %10s %8s %8s\n", "method", "ny", "tolerance", "error", "wall [ms]", "cpu [ms]",
+              "Newton", "steps");
   for (const char* method : {"kinsol", "cvode"}) {
     for (double tol : {1e-4, 1e-6, 1e-8}) {
       for (int ny : {16, 32, 64, 128, 256, 512, 1024}) {
         if (quick && ny > 256) continue;
         io::Scene s = scene_of(H, "frictionless", 0.0, ny, 1, tol, method);
         continuum::Prediction p;
-        double t = best_time([&] { p = continuum::predict(s, r, continuum::uniform_q6(d.q6)); });
+        Timing t = best_time([&] { p = continuum::predict(s, r, continuum::uniform_q6(d.q6)); });
         double err = 0.0;
         for (int j = 0; j < ny; ++j) err = std::max(err, std::abs(p.field.map("vx")(j, 0) - exact(p.field.y[j])));
-        std::printf("%-7s %6d %9.0e %12.3e %10.3f %8ld %8ld\n", method, ny, tol, err / exact(H), 1e3 * t,
-                    p.stats.newton_iterations, p.stats.time_steps);
+        std::printf("%-7s %6d %9.0e %12.3e %10.3f %10.3f %8ld %8ld\n", method, ny, tol, err / exact(H), 1e3 * t.wall,
+                    1e3 * t.cpu, p.stats.newton_iterations, p.stats.time_steps);
       }
     }
   }
@@ -82,32 +98,32 @@ void cross_section_table(const fitting::Rheology& r, bool quick) {
   std::printf("\nPaper cross-section (H = 40, W = 10, mu_w = 0.1 Coulomb, beta = 28 deg): errors against %d x %d\n",
               ref_ny, ref_nz);
   std::printf("(cvode rows: regularisation fixed at 1e-5, which is part of their error)\n");
-  std::printf("%-7s %5s %4s %7s %9s %12s %12s %10s %8s %8s %6s\n", "method", "ny", "nz", "stretch", "tolerance",
-              "Q error", "u_s error", "time [ms]", "Newton", "steps", "levels");
+  std::printf("%-7s %5s %4s %7s %9s %12s %12s %10s %10s %8s %8s %6s\n", "method", "ny", "nz", "stretch", "tolerance",
+              "Q error", "u_s error", "wall [ms]", "cpu [ms]", "Newton", "steps", "levels");
   for (double stretching : {0.0, 0.5}) {
     continuum::Prediction ref =
         continuum::predict(scene_of(40.0, "coulomb", 0.1, ref_ny, ref_nz, 1e-8, "kinsol", stretching), r,
                            continuum::uniform_q6(r.disordered.q6));
     for (const char* method : {"kinsol", "cvode"}) {
       for (double tol : {1e-3, 1e-4, 1e-6}) {
-        for (auto [ny, nz] : {std::pair{20, 6}, std::pair{40, 10}, std::pair{80, 20}}) {
+        for (auto [ny, nz] : {std::pair{20, 6}, std::pair{40, 10}, std::pair{60, 16}, std::pair{80, 20}}) {
           const bool cvode = std::string(method) == "cvode";
           if (cvode && tol < 1e-4) continue;
           io::Scene s = scene_of(40.0, "coulomb", 0.1, ny, nz, tol, method, stretching);
           // CVODE alone does not get through ε ≲ 1e-6 in 2D (README): it stops at ε = 1e-5
           if (cvode) s.continuum.regularisation = 1e-5;
           continuum::Prediction p;
-          double t;
+          Timing t;
           try {
             t = best_time([&] { p = continuum::predict(s, r, continuum::uniform_q6(r.disordered.q6)); });
           } catch (const Error& e) {
             std::printf("%-7s %5d %4d %7.1f %9.0e  failed: %s\n", method, ny, nz, stretching, tol, e.what());
             continue;
           }
-          std::printf("%-7s %5d %4d %7.1f %9.0e %12.3e %12.3e %10.3f %8ld %8ld %6d\n", method, ny, nz, stretching, tol,
-                      std::abs(p.flow_rate - ref.flow_rate) / ref.flow_rate,
+          std::printf("%-7s %5d %4d %7.1f %9.0e %12.3e %12.3e %10.3f %10.3f %8ld %8ld %6d\n", method, ny, nz, stretching,
+                      tol, std::abs(p.flow_rate - ref.flow_rate) / ref.flow_rate,
                       std::abs(p.surface_centre_velocity - ref.surface_centre_velocity) / ref.surface_centre_velocity,
-                      1e3 * t, p.stats.newton_iterations, p.stats.time_steps, p.stats.continuation_steps);
+                      1e3 * t.wall, 1e3 * t.cpu, p.stats.newton_iterations, p.stats.time_steps, p.stats.continuation_steps);
         }
       }
     }

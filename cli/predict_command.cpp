@@ -44,6 +44,8 @@ void print_summary(const continuum::Prediction& p, const std::string& output) {
   std::printf("fixed-bed height (centre) %.6g\n", p.fixed_bed_height);
   std::printf("regularisation           %.3g (flow rate changed %.3g relative over the last step)\n", p.regularisation,
               p.regularisation_flow_rate_change);
+  if (!p.regularisation_limited_by.empty())
+    std::printf("regularisation limited   %s\n", p.regularisation_limited_by.c_str());
   std::printf("solver                   %s on %s; %ld Newton iterations, %ld Jacobians, %ld time steps, "
               "%d continuation steps, %d phi updates\n",
               s.method.empty() ? "none" : s.method.c_str(), p.reduction.c_str(), s.newton_iterations,

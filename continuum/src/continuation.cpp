@@ -87,7 +87,25 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
   std::unique_ptr<KinsolSteadySolver> newton;
   for (int level = 0;; ++level) {
     problem.set_regularisation(epsilon, epsilon * problem.spec().d);  // δ = ε d
-    solve_level(problem, u, options, result.stats, &newton);
+    if (options.method == "cvode" && level >= 2) {
+      // CVODE alone cannot follow the regularised Coulomb wall and yield below some ε (the
+      // right-hand side turns non-smooth on the scale δ and the steps collapse): keep the last
+      // level it reached, whose flow-rate change is then the recorded regularisation error.
+      Eigen::VectorXd u_kept = u, phi_kept = problem.phi();
+      const double epsilon_kept = result.epsilon;
+      try {
+        solve_level(problem, u, options, result.stats, &newton);
+      } catch (const Error& e) {
+        if (e.kind() != ErrorKind::no_solution) throw;
+        u = u_kept;
+        problem.set_phi(phi_kept);
+        problem.set_regularisation(epsilon_kept, epsilon_kept * problem.spec().d);
+        result.regularisation_limited_by = result.stats.last_failure;
+        break;
+      }
+    } else {
+      solve_level(problem, u, options, result.stats, &newton);
+    }
     ++result.stats.continuation_steps;
     double q = solid_flow_rate(problem, u);
     result.epsilon = epsilon;

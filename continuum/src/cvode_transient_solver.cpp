@@ -55,7 +55,7 @@ class Integrator {
     check_flag(CVodeSStolerances(mem_, rtol, atol), "CVodeSStolerances");
     check_flag(CVodeSetLinearSolver(mem_, system_.solver, system_.A), "CVodeSetLinearSolver");
     check_flag(CVodeSetJacFn(mem_, jacobian_fn), "CVodeSetJacFn");
-    check_flag(CVodeSetMaxNumSteps(mem_, 200000), "CVodeSetMaxNumSteps");
+    check_flag(CVodeSetMaxNumSteps(mem_, 20000), "CVodeSetMaxNumSteps");  // per output interval
     // The regularised yield makes the Jacobian change by orders of magnitude between steps:
     // a fresh one at every step keeps the BDF's Newton iteration converging.
     check_flag(CVodeSetLSetupFrequency(mem_, 1), "CVodeSetLSetupFrequency");

@@ -239,6 +239,7 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
     result.stats = cr.stats;
     result.regularisation = cr.epsilon;
     result.regularisation_flow_rate_change = cr.flow_rate_change;
+    result.regularisation_limited_by = cr.regularisation_limited_by;
   }
 
   // The full grid: map the solved columns back, then every diagnostic on the full problem.
@@ -412,6 +413,7 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
     notes["outcome_detail"] = result.breakdown.text + "; the field is the well-posed extension (phi floor, μ(I) continued linearly)";
   notes["method"] = result.stats.method.empty() ? "none" : result.stats.method;
   notes["reduction"] = result.reduction;
+  if (!result.regularisation_limited_by.empty()) notes["regularisation_limited_by"] = result.regularisation_limited_by;
   notes["q6_source"] = q6.source;
   notes["height_source"] = height_from_count ? "particle count (mass balance)" : "[continuum] height";
   notes["flow_rate_definition"] = "integral of phi * vx over the cross-section";

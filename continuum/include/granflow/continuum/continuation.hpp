@@ -30,6 +30,7 @@ struct ContinuationResult {
   double epsilon = 0.0;             // final ε
   double flow_rate = 0.0;           // ∫∫ φ u dy dz on the solved grid
   double flow_rate_change = 0.0;    // |Q(ε_last) − Q(ε_previous)| / |Q(ε_last)|; 0 with one level
+  std::string regularisation_limited_by;  // method "cvode": why ε could not be driven lower ("" if it could)
   SolverStats stats;
 };
 

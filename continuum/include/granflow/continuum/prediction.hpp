@@ -58,6 +58,7 @@ struct Prediction {
   double max_wall_slip = 0.0;
   double regularisation = 0.0;         // final ε
   double regularisation_flow_rate_change = 0.0;  // relative, last two continuation levels
+  std::string regularisation_limited_by;         // "" unless the solver could not go lower
   double gravity_force = 0.0, base_force = 0.0, wall_force = 0.0;  // per unit length downslope
   SolverStats stats;
   double run_time_seconds = 0.0;
