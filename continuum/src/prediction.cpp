@@ -55,12 +55,6 @@ std::string reduction_for(const Physics& p, const io::SectionMap& q6, bool allow
   return symmetric ? "half_width" : "full_width";
 }
 
-// The solved problem: its grid, sides and which full-grid column each of its columns is.
-struct Reduced {
-  MomentumBalance problem;
-  std::vector<int> column;  // solved column → first full-grid column it stands for
-};
-
 MomentumBalanceSpec spec_for(const Physics& p, const CrossSectionGrid& grid, SideCondition west, SideCondition east,
                              std::vector<LocalRheology> laws) {
   MomentumBalanceSpec s;
@@ -76,7 +70,8 @@ MomentumBalanceSpec spec_for(const Physics& p, const CrossSectionGrid& grid, Sid
   return s;
 }
 
-Reduced build_reduced(const std::string& reduction, const Physics& p, const io::Scene& scene, double H,
+// The solved problem: its grid, its sides, and the laws of the full-grid columns it stands for.
+MomentumBalance build_reduced(const std::string& reduction, const Physics& p, const io::Scene& scene, double H,
                       const std::vector<LocalRheology>& full_laws) {
   const int ny = static_cast<int>(scene.continuum.ny), nz = static_cast<int>(scene.continuum.nz);
   const double s = scene.continuum.stretching;
@@ -98,7 +93,7 @@ Reduced build_reduced(const std::string& reduction, const Physics& p, const io::
   std::vector<LocalRheology> laws;
   for (int j = 0; j < ny; ++j)
     for (int c : columns) laws.push_back(full_laws[j * nz + c]);
-  return Reduced{MomentumBalance(spec_for(p, grid, west, east, std::move(laws))), columns};
+  return MomentumBalance(spec_for(p, grid, west, east, std::move(laws)));
 }
 
 // Initial guess and φ: the Bagnold profile of each cell's law at a stress ratio tan β held inside
@@ -201,40 +196,40 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
   copt.regularisation = cs.regularisation;
   copt.progress = options.progress;
 
-  Reduced reduced = build_reduced(result.reduction, p, scene, H, full_laws);
+  MomentumBalance reduced = build_reduced(result.reduction, p, scene, H, full_laws);
   Eigen::VectorXd u, phi;
-  bagnold_guess(reduced.problem, p, u, phi);
+  bagnold_guess(reduced, p, u, phi);
   if (all_static) {
     // gravity cannot overcome μs anywhere: rest, φ = φ(0) = φmax, lithostatic P
     u.setZero();
-    for (int c = 0; c < reduced.problem.size(); ++c) phi[c] = reduced.problem.spec().cell_laws[c].phi(0.0);
-    reduced.problem.set_phi(phi);
+    for (int c = 0; c < reduced.size(); ++c) phi[c] = reduced.spec().cell_laws[c].phi(0.0);
+    reduced.set_phi(phi);
     if (height_from_count) {
-      double v = full_width_volume(reduced.problem, p.width);
+      double v = full_width_volume(reduced, p.width);
       H *= particle_volume / (p.length * v);
       full_laws = laws_at(H, q6_full, full_grid);
       reduced = build_reduced(result.reduction, p, scene, H, full_laws);
-      reduced.problem.set_phi(phi);
+      reduced.set_phi(phi);
     }
     result.outcome = Outcome::static_bed;
   } else {
-    reduced.problem.set_phi(phi);
-    ContinuationResult cr = solve_with_continuation(reduced.problem, u, copt);
+    reduced.set_phi(phi);
+    ContinuationResult cr = solve_with_continuation(reduced, u, copt);
     // Mass balance: H ← H V_particles / (Lx ∫∫ φ), re-solved at the final regularisation.
     for (int iteration = 0; height_from_count; ++iteration) {
-      double v = full_width_volume(reduced.problem, p.width);
+      double v = full_width_volume(reduced, p.width);
       double H_new = H * particle_volume / (p.length * v);
       if (std::abs(H_new - H) <= 1e-12 * H) break;
       if (iteration == 50)
         throw Error("no steady state found: the height from the particle count did not settle", ErrorKind::no_solution);
-      Eigen::VectorXd phi_kept = reduced.problem.phi();
+      Eigen::VectorXd phi_kept = reduced.phi();
       u *= std::pow(H_new / H, 1.5);  // the Bagnold scaling of the velocity with depth
       H = H_new;
       full_laws = laws_at(H, q6_full, full_grid);
       reduced = build_reduced(result.reduction, p, scene, H, full_laws);
-      reduced.problem.set_phi(phi_kept);
-      reduced.problem.set_regularisation(cr.epsilon, cr.epsilon * p.d);
-      solve_level(reduced.problem, u, copt, cr.stats);
+      reduced.set_phi(phi_kept);
+      reduced.set_regularisation(cr.epsilon, cr.epsilon * p.d);
+      solve_level(reduced, u, copt, cr.stats);
     }
     result.stats = cr.stats;
     result.regularisation = cr.epsilon;
@@ -243,7 +238,7 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
   }
 
   // The full grid: map the solved columns back, then every diagnostic on the full problem.
-  const MomentumBalance& solved = reduced.problem;
+  const MomentumBalance& solved = reduced;
   Eigen::VectorXd u_full(ny * nz), phi_full(ny * nz);
   for (int j = 0; j < ny; ++j) {
     for (int k = 0; k < nz; ++k) {
