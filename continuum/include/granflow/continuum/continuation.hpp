@@ -7,8 +7,10 @@
 // answer's own regularisation error; a given `regularisation` is the final ε instead.
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <string>
 
+#include "granflow/continuum/kinsol_steady_solver.hpp"
 #include "granflow/continuum/momentum_balance.hpp"
 #include "granflow/continuum/solver_stats.hpp"
 
@@ -28,6 +30,7 @@ struct ContinuationResult {
   double epsilon = 0.0;             // final ε
   double flow_rate = 0.0;           // ∫∫ φ u dy dz on the solved grid
   double flow_rate_change = 0.0;    // |Q(ε_last) − Q(ε_previous)| / |Q(ε_last)|; 0 with one level
+  std::string regularisation_limited_by;  // method "cvode": why ε could not be driven lower ("" if it could)
   SolverStats stats;
 };
 
@@ -39,8 +42,9 @@ double solid_flow_rate(const MomentumBalance& problem, const Eigen::VectorXd& u)
 ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::VectorXd& u,
                                            const ContinuationOptions& options);
 
-// One level: the steady state at the problem's current ε with φ(I) converged.
+// One level: the steady state at the problem's current ε with φ(I) converged. A KINSOL set-up
+// for the problem may be passed in to be reused (and is created if null).
 void solve_level(MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
-                 SolverStats& stats);
+                 SolverStats& stats, std::unique_ptr<KinsolSteadySolver>* newton = nullptr);
 
 }  // namespace granflow::continuum
