@@ -57,6 +57,16 @@ TEST(Validate, MissingProfilesFileIsNamed) {
   EXPECT_EQ(r.output, "granflow: /nonexistent.h5: no such file\n");
 }
 
+TEST(Fit, ProfilesWrittenByTheDemMeasurementFitEndToEnd) {
+  granflow::testing::ScratchFolder dir;
+  const std::string other = GRANFLOW_SOURCE_DATA "/profiles/quick_b26_n1500_mupw0.1.h5";
+  Result r = run("fit " + kProfiles + " " + other + " -o " + dir.file("r.json") + " --check");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("r.json")));
+  EXPECT_THAT(r.output, HasSubstr("disordered: q6 < 0.2"));
+  EXPECT_THAT(r.output, HasSubstr("model check (q6-weighted rheology) on 250 flowing bins"));
+}
+
 TEST(Demo, RunsThePipelineAndWritesTheFigures) {
   granflow::testing::ScratchFolder dir;
   // The demo writes into ./granflow-demo; run it from the scratch folder.
