@@ -8,25 +8,16 @@
 #include <fstream>
 
 #include "../io/test_files.hpp"
+#include "run_granflow.hpp"
 
 namespace {
 
-using ::testing::HasSubstr;
-
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-Result run(const std::string& arguments) {
-  std::string command = std::string(GRANFLOW_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+using ::granflow::testing::Result;
+Result run(const std::string& arguments, bool with_stderr = true) {
+  return ::granflow::testing::run_granflow(arguments, with_stderr);
 }
+
+using ::testing::HasSubstr;
 
 TEST(Cli, HelpListsEveryCommand) {
   Result r = run("--help");

@@ -9,25 +9,16 @@
 #include <nlohmann/json.hpp>
 
 #include "../io/test_files.hpp"
+#include "run_granflow.hpp"
 
 namespace {
 
-using ::testing::HasSubstr;
-
-struct Result {
-  int exit_code;
-  std::string output;
-};
-
+using ::granflow::testing::Result;
 Result run(const std::string& arguments, bool with_stderr = true) {
-  std::string command = std::string(GRANFLOW_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return ::granflow::testing::run_granflow(arguments, with_stderr);
 }
+
+using ::testing::HasSubstr;
 
 const std::string kProfiles = GRANFLOW_SOURCE_DATA "/profiles/quick_b26_n1500_mupw0.0001.h5";
 const std::string kTable1 = GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json";
@@ -70,13 +61,9 @@ TEST(Fit, ProfilesWrittenByTheDemMeasurementFitEndToEnd) {
 TEST(Demo, RunsThePipelineAndWritesTheFigures) {
   granflow::testing::ScratchFolder dir;
   // The demo writes into ./granflow-demo; run it from the scratch folder.
-  std::string command = "cd " + dir.file("") + " && " + GRANFLOW_BINARY + " demo 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  int status = pclose(pipe);
-  ASSERT_EQ(WEXITSTATUS(status), 0) << output;
+  Result r = granflow::testing::run_granflow("demo", true, dir.file(""));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string& output = r.output;
   EXPECT_THAT(output, HasSubstr("the paper's Table I"));
   EXPECT_THAT(output, HasSubstr("vx L2"));
   for (const char* name : {"centreline_profiles.png", "rheology_mu_phi_I.png", "rheology_parity.png"})

@@ -14,27 +14,18 @@
 #include "granflow/io/hdf5_file.hpp"
 #include "granflow/io/profiles_file.hpp"
 #include "granflow/io/standard_groups.hpp"
+#include "../cli/run_granflow.hpp"
 
 namespace granflow::dem {
 namespace {
 
+using ::granflow::testing::Result;
+Result granflow(const std::string& arguments, bool with_stderr = true) {
+  return ::granflow::testing::run_granflow(arguments, with_stderr);
+}
+
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-
-struct Result {
-  int exit_code;
-  std::string output;
-};
-
-Result granflow(const std::string& arguments) {
-  const std::string command = std::string(GRANFLOW_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
 
 std::string small_scene(const ::granflow::testing::ScratchFolder& folder) {
   const std::string path = folder.file("scene.toml");
