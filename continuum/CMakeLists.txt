@@ -1,6 +1,7 @@
 # granflow_continuum: the cross-section momentum balance, its SUNDIALS solvers, and the
 # comparison of a prediction with DEM profiles.
 add_library(granflow_continuum
+  src/bilinear_interpolation.cpp
   src/cross_section_grid.cpp
   src/q6_map.cpp
   src/pressure.cpp

@@ -1,5 +1,7 @@
 #include "granflow/continuum/q6_map.hpp"
 
+#include "granflow/continuum/bilinear_interpolation.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -8,28 +10,6 @@
 #include "granflow/io/profiles_file.hpp"
 
 namespace granflow::continuum {
-namespace {
-
-// Position of x among increasing nodes: index i and weight t with x ≈ (1 − t) x_i + t x_{i+1},
-// clamped to the end nodes.
-void bracket(const Eigen::VectorXd& nodes, double x, int& i, double& t) {
-  const int n = static_cast<int>(nodes.size());
-  if (n == 1 || x <= nodes[0]) {
-    i = 0;
-    t = 0.0;
-    return;
-  }
-  if (x >= nodes[n - 1]) {
-    i = n - 2;
-    t = 1.0;
-    return;
-  }
-  i = static_cast<int>(std::upper_bound(nodes.data(), nodes.data() + n, x) - nodes.data()) - 1;
-  t = (x - nodes[i]) / (nodes[i + 1] - nodes[i]);
-}
-
-}  // namespace
-
 Q6Source uniform_q6(double q6) {
   if (!std::isfinite(q6)) throw Error("--q6: the order parameter must be a finite number", ErrorKind::bad_input);
   Q6Source s;
@@ -84,24 +64,8 @@ io::SectionMap q6_on_grid(const Q6Source& q6, const CrossSectionGrid& grid) {
     out.setConstant(q6.uniform);
     return out;
   }
-  const bool single_z = q6.z.size() == 1, single_y = q6.y.size() == 1;
-  for (int j = 0; j < grid.ny(); ++j) {
-    int a = 0;
-    double t = 0.0;
-    if (!single_y) bracket(q6.y, grid.y[j], a, t);
-    for (int k = 0; k < grid.nz(); ++k) {
-      int b = 0;
-      double s = 0.0;
-      if (!single_z) bracket(q6.z, grid.z[k], b, s);
-      auto at = [&](int jj, int kk) {
-        return q6.values(std::min<int>(jj, static_cast<int>(q6.y.size()) - 1),
-                         std::min<int>(kk, static_cast<int>(q6.z.size()) - 1));
-      };
-      // bilinear: (1−t)(1−s) q00 + (1−t) s q01 + t (1−s) q10 + t s q11
-      out(j, k) = (1 - t) * (1 - s) * at(a, b) + (1 - t) * s * at(a, b + 1) + t * (1 - s) * at(a + 1, b) +
-                  t * s * at(a + 1, b + 1);
-    }
-  }
+  for (int j = 0; j < grid.ny(); ++j)
+    for (int k = 0; k < grid.nz(); ++k) out(j, k) = bilinear_interpolation(q6.y, q6.z, q6.values, grid.y[j], grid.z[k]);
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "granflow/continuum/validation.hpp"
 
+#include "granflow/continuum/bilinear_interpolation.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -7,15 +9,6 @@
 
 namespace granflow::continuum {
 namespace {
-
-// Index i with x[i] ≤ q < x[i+1] and the weight of x[i+1], clamped to the ends.
-std::pair<Eigen::Index, double> bracket(const Eigen::VectorXd& x, double q) {
-  const Eigen::Index n = x.size();
-  if (n == 1 || q <= x[0]) return {0, 0.0};
-  if (q >= x[n - 1]) return {n - 2, 1.0};
-  Eigen::Index i = std::upper_bound(x.data(), x.data() + n, q) - x.data() - 1;
-  return {i, (q - x[i]) / (x[i + 1] - x[i])};
-}
 
 // Q = Σ φ vx Δy Δz over a grid of cell centres (cell widths from midpoints between centres).
 double flow_rate(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const io::SectionMap& phi,
@@ -50,13 +43,6 @@ Eigen::VectorXd centre_line(const Eigen::VectorXd& z, const io::SectionMap& map)
   return map.col(nearest);
 }
 
-double interpolate(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const io::SectionMap& map, double yq, double zq) {
-  auto [i, wy] = bracket(y, yq);
-  auto [k, wz] = bracket(z, zq);
-  Eigen::Index i1 = std::min<Eigen::Index>(i + 1, y.size() - 1), k1 = std::min<Eigen::Index>(k + 1, z.size() - 1);
-  return (1 - wy) * ((1 - wz) * map(i, k) + wz * map(i, k1)) + wy * ((1 - wz) * map(i1, k) + wz * map(i1, k1));
-}
-
 double fixed_bed_height(const Eigen::VectorXd& y, const Eigen::VectorXd& v, double fraction) {
   Eigen::Index top = v.size() - 1;
   while (top > 0 && !std::isfinite(v[top])) --top;
@@ -85,10 +71,10 @@ ValidationReport compare_with_dem(const io::Profiles& dem, const io::Field& pred
   io::SectionMap vc_at_bins(vd.rows(), vd.cols());
   for (Eigen::Index i = 0; i < vd.rows(); ++i) {
     for (Eigen::Index k = 0; k < vd.cols(); ++k) {
-      vc_at_bins(i, k) = interpolate(prediction.y, prediction.z, vc, dem.y[i], dem.z[k]);
+      vc_at_bins(i, k) = bilinear_interpolation(prediction.y, prediction.z, vc, dem.y[i], dem.z[k]);
       if (!(phid(i, k) >= kMaterialVolumeFraction) || !std::isfinite(vd(i, k))) continue;
       ++r.material_bins;
-      double pc = dem.y[i] <= H ? interpolate(prediction.y, prediction.z, phic, dem.y[i], dem.z[k]) : 0.0;
+      double pc = dem.y[i] <= H ? bilinear_interpolation(prediction.y, prediction.z, phic, dem.y[i], dem.z[k]) : 0.0;
       dphi2 += (pc - phid(i, k)) * (pc - phid(i, k));
       phi2 += phid(i, k) * phid(i, k);
       if (!(vd(i, k) > kFlowingVelocityFraction * v_max)) continue;

@@ -31,9 +31,6 @@ constexpr double kFlowingVelocityFraction = 0.02;
 
 ValidationReport compare_with_dem(const io::Profiles& dem, const io::Field& prediction);
 
-// Bilinear interpolation of a cell-centred map at (y, z), held constant beyond the outer centres.
-double interpolate(const Eigen::VectorXd& y, const Eigen::VectorXd& z, const io::SectionMap& map, double yq, double zq);
-
 // The centre-line profile: the column nearest z = 0, or the mean of the two straddling it.
 Eigen::VectorXd centre_line(const Eigen::VectorXd& z, const io::SectionMap& map);
 
