@@ -31,6 +31,20 @@ double load_above(const io::Profiles& p, std::size_t i, std::size_t k) {
 // Width averages of a map row (over all z bins).
 double row_mean(const io::SectionMap& m, std::size_t i) { return m.row(Eigen::Index(i)).mean(); }
 
+// The width-averaged ∫_y^H φ dy′ above bin row i.
+double width_averaged_load_above(const io::Profiles& p, std::size_t i) {
+  double load = 0.0;
+  for (std::size_t k = 0; k < p.nz(); ++k) load += load_above(p, i, k) / double(p.nz());
+  return load;
+}
+
+// The index of the top row inside the material (width-averaged φ above 0.3).
+std::size_t top_row(const io::Profiles& p) {
+  std::size_t top = 0;
+  while (top + 1 < p.ny() && row_mean(p.field("phi"), top + 1) > 0.3) ++top;
+  return top;
+}
+
 TEST(ProfileRun, StaticBedCarriesItsWeight) {
   // β = 0, frictionless walls: the width-averaged −σyy(y) = ρp g ∫_y^H φ dy′ (3 % in the bulk, as
   // the issue asks). Single 1-d columns need not carry their own weight (arching between columns),
@@ -39,13 +53,10 @@ TEST(ProfileRun, StaticBedCarriesItsWeight) {
   options.steady.window = 5.0;
   io::Profiles p = run_profiles(small_scene(0.0, 400, 2.0, 2), options);
   EXPECT_EQ(p.measurement_notes.at("steady_state"), "reached");
-  std::size_t top = 0;
-  while (top + 1 < p.ny() && row_mean(p.field("phi"), top + 1) > 0.3) ++top;
+  const std::size_t top = top_row(p);
   ASSERT_GT(top, 6u);
   for (std::size_t i = 1; i + 2 < top; ++i) {
-    double load = 0.0;
-    for (std::size_t k = 0; k < p.nz(); ++k) load += load_above(p, i, k) / double(p.nz());
-    double weight = io::kParticleDensity * load;
+    double weight = io::kParticleDensity * width_averaged_load_above(p, i);
     EXPECT_NEAR(-row_mean(p.field("stress_yy"), i), weight, 0.03 * weight) << "y = " << p.y[Eigen::Index(i)];
   }
 }
@@ -61,13 +72,10 @@ TEST(ProfileRun, FlowingLayerBalancesGravityWithShearStress) {
   ProfileRunOptions options;
   options.steady.window = 10.0;
   io::Profiles p = run_profiles(scene, options);
-  std::size_t top = 0;
-  while (top + 1 < p.ny() && row_mean(p.field("phi"), top + 1) > 0.3) ++top;
+  const std::size_t top = top_row(p);
   const double sin_beta = std::sin(io::inclination_rad(scene.channel));
   for (std::size_t i = 1; i + 2 < top; ++i) {
-    double load = 0.0;
-    for (std::size_t k = 0; k < p.nz(); ++k) load += load_above(p, i, k) / double(p.nz());
-    double drive = io::kParticleDensity * sin_beta * load;
+    double drive = io::kParticleDensity * sin_beta * width_averaged_load_above(p, i);
     EXPECT_NEAR(row_mean(p.field("stress_xy"), i), drive, 0.1 * drive) << "y = " << p.y[Eigen::Index(i)];
     EXPECT_EQ(p.field("shear_stress")(Eigen::Index(i), 0), p.field("stress_xy")(Eigen::Index(i), 0));
   }
