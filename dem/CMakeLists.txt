@@ -9,6 +9,7 @@ add_library(granflow_dem
   src/particle_state.cpp
   src/profile_run.cpp
   src/q6.cpp
+  src/set_trend.cpp
   src/settling.cpp
   src/simulation_frame.cpp
   src/simulation.cpp

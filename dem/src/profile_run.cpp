@@ -4,11 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <map>
 #include <set>
+#include <vector>
 
 #include "granflow/dem/checkpoint.hpp"
 #include "granflow/dem/coarse_grain.hpp"
 #include "granflow/dem/q6.hpp"
+#include "granflow/dem/set_trend.hpp"
 #include "granflow/dem/settling.hpp"
 #include "granflow/dem/simulation_frame.hpp"
 #include "granflow/io/error.hpp"
@@ -32,6 +35,7 @@ struct RunState {
   double bin_height = 0.0;
   double measure_wall_seconds = 0.0;   // wall time inside the averaging windows
   double measure_particle_steps = 0.0;
+  double wall_seconds = 0.0;           // of all sessions before this one (NaN: not recorded)
 
   RunLabels labels() const {
     auto num = [](double v) {
@@ -48,7 +52,8 @@ struct RunState {
             {"q6_cutoff_source", q6_cutoff_source},
             {"bin_height", num(bin_height)},
             {"measure_wall_seconds", num(measure_wall_seconds)},
-            {"measure_particle_steps", num(measure_particle_steps)}};
+            {"measure_particle_steps", num(measure_particle_steps)},
+            {"wall_seconds", num(wall_seconds)}};
   }
   static RunState from(const RunLabels& l, const std::string& path) {
     auto get = [&](const char* key) {
@@ -67,6 +72,8 @@ struct RunState {
     s.bin_height = std::stod(get("bin_height"));
     s.measure_wall_seconds = std::stod(get("measure_wall_seconds"));
     s.measure_particle_steps = std::stod(get("measure_particle_steps"));
+    // Checkpoints written before granflow kept the wall time do not know it.
+    s.wall_seconds = l.count("wall_seconds") ? std::stod(l.at("wall_seconds")) : NAN;
     return s;
   }
 };
@@ -77,6 +84,46 @@ FlowObservation observe(const Simulation& sim) {
   double m = 0.0, p = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) m += s.mass[i], p += s.mass[i] * s.vx[i];
   return {sim.time(), sim.kinetic_energy() / double(s.size()), p / m};
+}
+
+// The run's time series from the tilt on, in the checkpoint and the profiles file.
+struct FlowHistory {
+  std::vector<double> time, kinetic_energy, flow_velocity;
+
+  void add(const FlowObservation& o) {
+    time.push_back(o.time);
+    kinetic_energy.push_back(o.kinetic_energy);
+    flow_velocity.push_back(o.flow_velocity);
+  }
+  void save(io::Hdf5Writer& out) const {
+    out.write("/history/time", time);
+    out.write("/history/kinetic_energy", kinetic_energy);
+    out.write("/history/flow_velocity", flow_velocity);
+  }
+  // Checkpoints from before the history was kept have none: it starts at the resume.
+  void load(const io::Hdf5Reader& in) {
+    if (!in.has("/history/time")) return;
+    time = in.read_doubles("/history/time");
+    kinetic_energy = in.read_doubles("/history/kinetic_energy");
+    flow_velocity = in.read_doubles("/history/flow_velocity");
+  }
+  std::map<std::string, Eigen::VectorXd> series() const {
+    auto vector = [](const std::vector<double>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size())).eval(); };
+    return {{"time", vector(time)}, {"kinetic_energy", vector(kinetic_energy)}, {"flow_velocity", vector(flow_velocity)}};
+  }
+};
+
+// Volume flow rate of one set, Q = Σ φ vx Δy Δz over the bins holding material (vx is the
+// mass-weighted bin mean, so φ vx is the bin's volume flux density); NaN without φ or vx.
+double set_flow_rate(const SetFields& set, const BinGrid& grid) {
+  if (!set.maps.count("vx") || !set.maps.count("phi")) return NAN;
+  const io::SectionMap& phi = set.maps.at("phi");
+  const io::SectionMap& vx = set.maps.at("vx");
+  double q = 0.0;
+  for (Eigen::Index i = 0; i < phi.rows(); ++i)
+    for (Eigen::Index k = 0; k < phi.cols(); ++k)
+      if (std::isfinite(vx(i, k)) && std::isfinite(phi(i, k))) q += phi(i, k) * vx(i, k);
+  return q * grid.dy * grid.dz;
 }
 
 // Top of the flowing material: the highest particle surface.
@@ -105,6 +152,7 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   std::vector<SetFields> sets;
   std::optional<CrossSectionAccumulator> accumulator;
   std::optional<BinGrid> grid;
+  FlowHistory history;
   auto make_measurement = [&] {
     grid = BinGrid::make(scene.channel.length, scene.channel.width, state.bin_height, scene.measure.bin_dy,
                          scene.measure.bin_dz, scene.measure.fine_dy);
@@ -116,9 +164,10 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
     LoadedCheckpoint loaded = read_checkpoint(options.checkpoint_path, options.threads);
     sim.emplace(std::move(loaded.simulation));
     state = RunState::from(loaded.labels, options.checkpoint_path);
+    io::Hdf5Reader in(options.checkpoint_path, kCheckpointFormat, kCheckpointVersion);
+    history.load(in);
     if (state.stage == "measuring") {
       make_measurement();
-      io::Hdf5Reader in(options.checkpoint_path, kCheckpointFormat, kCheckpointVersion);
       accumulator->load(in, "/measurement/current");
       for (std::size_t k = 0; k < state.next_set; ++k) sets.push_back(load_set(in, "/measurement/set" + std::to_string(k)));
     }
@@ -133,13 +182,15 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
     CheckpointExtras extras;
     extras.scene = &scene;
     extras.provenance = &options.provenance;
-    extras.labels = state.labels();
-    if (state.stage == "measuring") {
-      extras.write_more = [&](io::Hdf5Writer& out) {
-        accumulator->save(out, "/measurement/current");
-        for (std::size_t k = 0; k < sets.size(); ++k) save_set(out, "/measurement/set" + std::to_string(k), sets[k]);
-      };
-    }
+    RunState now_state = state;
+    now_state.wall_seconds = state.wall_seconds + seconds_since(wall_start);
+    extras.labels = now_state.labels();
+    extras.write_more = [&](io::Hdf5Writer& out) {
+      history.save(out);
+      if (state.stage != "measuring") return;
+      accumulator->save(out, "/measurement/current");
+      for (std::size_t k = 0; k < sets.size(); ++k) save_set(out, "/measurement/set" + std::to_string(k), sets[k]);
+    };
     write_checkpoint(options.checkpoint_path, *sim, extras);
     last_checkpoint = sim->time();
   };
@@ -173,10 +224,14 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
 
   if (state.stage == "transient") {
     // The steady-state test watches the last window; a resumed run re-fills it first.
-    SteadyStateDetector detector(options.steady);
+    SteadyStateCriterion criterion = options.steady;
+    criterion.window = scene.run.steady_window;
+    SteadyStateDetector detector(criterion);
     bool steady = false;
     auto watch = [&](const Simulation& s) {
-      detector.add(observe(s));
+      const FlowObservation o = observe(s);
+      detector.add(o);
+      history.add(o);
       steady = detector.steady();
     };
     const double earliest = state.tilt_time + scene.run.settle_time;
@@ -184,7 +239,7 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
     const double half_step = 0.5 * sim->model().dt;
     if (sim->time() < earliest - half_step) advance(earliest - sim->time(), "transient", options.observation_interval, watch);
     while (!steady && sim->time() < latest - half_step)
-      advance(std::min(options.steady.window, latest - sim->time()), "transient", options.observation_interval, watch);
+      advance(std::min(criterion.window, latest - sim->time()), "transient", options.observation_interval, watch);
     state.steady_time = steady ? sim->time() : NAN;
     // Bins and the q6 cut-off are fixed on the state that starts the measurement.
     state.bin_height = flow_top(*sim) + scene.measure.bin_dy;
@@ -209,6 +264,7 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
     const bool contacts = scene.measure.fields.empty() ||
                           FieldNeeds::for_fields({scene.measure.fields.begin(), scene.measure.fields.end()}).stress;
     auto sample = [&](const Simulation& s) {
+      history.add(observe(s));
       fill_frame(s, contacts, frame);
       accumulator->add_sample(frame);
     };
@@ -232,7 +288,7 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   p.scene = scene;
   p.provenance = options.provenance;
   p.provenance.threads = sim->threads();
-  p.provenance.wall_time_seconds = seconds_since(wall_start);
+  p.provenance.wall_time_seconds = state.wall_seconds + seconds_since(wall_start);  // NaN: earlier sessions unknown
   p.provenance.particle_steps_per_second =
       state.measure_wall_seconds > 0 ? state.measure_particle_steps / state.measure_wall_seconds : 0.0;
   const bool reached = std::isfinite(state.steady_time);
@@ -246,6 +302,18 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   p.measurement_notes["q6_cutoff_source"] = state.q6_cutoff_source;
   p.measurement["base_bed_packing_fraction"] = sim->base().bed_packing_fraction;
   p.measurement["base_slice_packing_fraction"] = sim->base().slice_packing_fraction;
+  p.history = history.series();
+  // Do the sets drift? A transient that passed the steady-state test shows here.
+  p.set_flow_rate.resize(Eigen::Index(sets.size()));
+  for (std::size_t k = 0; k < sets.size(); ++k) p.set_flow_rate[Eigen::Index(k)] = set_flow_rate(sets[k], *grid);
+  if (p.set_flow_rate.allFinite()) {
+    const SetTrend trend = set_trend(p.set_flow_rate);
+    p.measurement["set_flow_rate_change"] = trend.relative_change;
+    p.measurement["set_flow_rate_t"] = trend.t_statistic;
+    p.measurement_notes["set_trend"] = !trend.tested ? "untested (fewer than 3 sets)"
+                                       : trend.significant ? "drifting (flow rate trend over the sets, 95 %)"
+                                                           : "none";
+  }
   return p;
 }
 

@@ -42,6 +42,8 @@ void write_profiles(const std::string& path, const Profiles& p) {
     out.attribute("/measurement", "ny", static_cast<std::int64_t>(p.ny()));
     for (const auto& [name, value] : p.measurement) out.attribute("/measurement", name, value);
     for (const auto& [name, value] : p.measurement_notes) out.attribute("/measurement", name, value);
+    for (const auto& [name, series] : p.history) out.write("/history/" + name, series);
+    if (p.set_flow_rate.size() > 0) out.write("/sets/flow_rate", p.set_flow_rate);
     write_provenance_group(out, p.provenance);
     out.close();
   });
@@ -66,6 +68,9 @@ Profiles read_profiles(const std::string& path) {
     if (in.is_string_attribute("/measurement", name)) p.measurement_notes[name] = in.read_string("/measurement", name);
     else p.measurement[name] = in.read_number("/measurement", name);
   }
+  if (in.has("/history"))
+    for (const std::string& name : in.members("/history")) p.history[name] = in.read_vector("/history/" + name);
+  if (in.has("/sets/flow_rate")) p.set_flow_rate = in.read_vector("/sets/flow_rate");
   p.provenance = read_provenance_group(in);
   return p;
 }

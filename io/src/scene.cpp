@@ -78,6 +78,7 @@ void for_each_key(Scene& s, Visitor&& v) {
   v.integer("run", "seed", r.seed, Range{0.0, 9.2e18, false, false});
   v.number("run", "sample_interval", r.sample_interval, kPositive);
   v.number("run", "max_steady_wait", r.max_steady_wait, kNonNegative);
+  v.number("run", "steady_window", r.steady_window, kPositive);
   auto& m = s.measure;
   v.number("measure", "bin_dy", m.bin_dy, kPositive);
   v.number("measure", "bin_dz", m.bin_dz, kPositive);

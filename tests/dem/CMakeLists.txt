@@ -2,6 +2,7 @@ granflow_test(sphere_bin_volume_test SOURCES sphere_bin_volume_test.cpp LIBS gra
 granflow_test(q6_test SOURCES q6_test.cpp LIBS granflow_dem)
 granflow_test(coarse_grain_test SOURCES coarse_grain_test.cpp LIBS granflow_dem)
 granflow_test(steady_state_test SOURCES steady_state_test.cpp LIBS granflow_dem)
+granflow_test(set_trend_test SOURCES set_trend_test.cpp LIBS granflow_dem)
 granflow_test(dem_collision_test SOURCES collision_test.cpp LIBS granflow_dem)
 granflow_test(profile_run_test SOURCES profile_run_test.cpp LIBS granflow_dem)
 granflow_test(dem_sliding_test SOURCES sliding_test.cpp LIBS granflow_dem)

@@ -49,9 +49,9 @@ TEST(ProfileRun, StaticBedCarriesItsWeight) {
   // β = 0, frictionless walls: the width-averaged −σyy(y) = ρp g ∫_y^H φ dy′ (3 % in the bulk, as
   // the issue asks). Single 1-d columns need not carry their own weight (arching between columns),
   // only the whole width must, since frictionless walls carry none.
-  ProfileRunOptions options;
-  options.steady.window = 5.0;
-  io::Profiles p = run_profiles(small_scene(0.0, 400, 2.0, 2), options);
+  io::Scene scene = small_scene(0.0, 400, 2.0, 2);
+  scene.run.steady_window = 5.0;
+  io::Profiles p = run_profiles(scene, ProfileRunOptions{});
   EXPECT_EQ(p.measurement_notes.at("steady_state"), "reached");
   const std::size_t top = top_row(p);
   ASSERT_GT(top, 6u);
@@ -70,7 +70,7 @@ TEST(ProfileRun, FlowingLayerBalancesGravityWithShearStress) {
   scene.run.settle_time = 20.0;
   scene.run.max_steady_wait = 40.0;
   ProfileRunOptions options;
-  options.steady.window = 10.0;
+  scene.run.steady_window = 10.0;
   io::Profiles p = run_profiles(scene, options);
   const std::size_t top = top_row(p);
   const double sin_beta = std::sin(io::inclination_rad(scene.channel));
@@ -93,7 +93,7 @@ TEST(ProfileRun, AResumedRunEqualsTheUninterruptedOne) {
   scene.run.settle_time = 1.0;
   scene.run.max_steady_wait = 2.0;
   ProfileRunOptions options;
-  options.steady.window = 1.0;
+  scene.run.steady_window = 1.0;
   io::Profiles whole = run_profiles(scene, options);
 
   options.checkpoint_path = dir.file("run.ckpt.h5");
@@ -115,6 +115,41 @@ TEST(ProfileRun, AResumedRunEqualsTheUninterruptedOne) {
       EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << name << " " << a << " " << b;
     }
   }
+  // The flow history survives the crash too: the same series, observation for observation.
+  ASSERT_EQ(resumed.history.size(), 3u);
+  for (const auto& [name, series] : whole.history) EXPECT_TRUE(resumed.history.at(name) == series) << name;
+  EXPECT_TRUE(resumed.set_flow_rate == whole.set_flow_rate);
+}
+
+TEST(ProfileRun, SetFlowRatesAgreeWithTheMassAveragedVelocityOfTheSamePhases) {
+  // Volume-split weights make φ vx ΔyΔz Lx summed over the bins equal Σ_i V_i vx_i over the parts of
+  // the spheres inside the bins, in every sample, and a set's φ vx is the sample mean of that (vx
+  // is a mass-weighted ratio of sums). The history's mass-averaged velocity times the particles'
+  // volume per length gives the same Σ over whole spheres: the two differ only by the slivers of
+  // the lowest particles that dip into the base (y < 0), where they move slowly. Measured
+  // 0.09–0.13 % over the sets; 0.3 % bounds a sliver of 1.5 % of the particle volume (a third of the
+  // lowest layer of this 4-layer bed) moving at 20 % of the mean velocity.
+  io::Scene scene = small_scene(24.0, 200, 1.0, 3);
+  scene.run.settle_time = 2.0;
+  scene.run.max_steady_wait = 0.0;
+  io::Profiles p = run_profiles(scene, ProfileRunOptions{});
+  ASSERT_EQ(p.set_flow_rate.size(), 3);
+  const ParticleState initial = Simulation::channel(scene, 1).particles();
+  double volume = 0.0;
+  for (std::size_t i = 0; i < initial.size(); ++i) volume += 4.0 / 3.0 * M_PI * std::pow(initial.radius[i], 3);
+  const double volume_per_length = volume / scene.channel.length;
+  const Eigen::VectorXd& t = p.history.at("time");
+  const Eigen::VectorXd& v = p.history.at("flow_velocity");
+  const double start = p.measurement.at("measurement_start"), set_time = p.measurement.at("set_time");
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    double sum = 0.0;
+    int n = 0;
+    for (Eigen::Index j = 0; j < t.size(); ++j)
+      if (t[j] > start + double(k) * set_time + 1e-6 && t[j] < start + double(k + 1) * set_time + 1e-6) sum += v[j], ++n;
+    ASSERT_EQ(n, 10) << "set " << k;  // set_time / sample_interval samples
+    EXPECT_NEAR(p.set_flow_rate[k], sum / n * volume_per_length, 3e-3 * std::abs(p.set_flow_rate[k])) << "set " << k;
+  }
+  EXPECT_TRUE(p.measurement_notes.count("set_trend"));
 }
 
 }  // namespace

@@ -49,6 +49,9 @@ Profiles sample_profiles() {
   p.measurement["steady_state_time"] = 812.5;
   p.measurement["q6_cutoff"] = 1.38;
   p.measurement_notes["steady_state"] = "reached";
+  p.history["time"] = Eigen::VectorXd::LinSpaced(7, 0.0, 3.0);
+  p.history["flow_velocity"] = Eigen::VectorXd::LinSpaced(7, 1.0, 1.0 / 3.0);
+  p.set_flow_rate = Eigen::Vector4d(10.5, 10.25, 1.0 / 3.0, 10.0);
   p.provenance.version = "0.1.0+test";
   p.provenance.command_line = "granflow dem scene.toml -o p.h5";
   p.provenance.wall_time_seconds = 3600.25;
@@ -77,6 +80,9 @@ TEST(ProfilesFile, RoundTripIsBitForBit) {
   EXPECT_TRUE(bitwise_equal(q.fine_number_density, p.fine_number_density));
   EXPECT_EQ(q.measurement, p.measurement);
   EXPECT_EQ(q.measurement_notes, p.measurement_notes);
+  ASSERT_EQ(q.history.size(), p.history.size());
+  for (const auto& [name, series] : p.history) EXPECT_TRUE(bitwise_equal(q.history.at(name), series)) << name;
+  EXPECT_TRUE(bitwise_equal(q.set_flow_rate, p.set_flow_rate));
   EXPECT_EQ(q.provenance.version, p.provenance.version);
   EXPECT_EQ(q.provenance.command_line, p.provenance.command_line);
   EXPECT_EQ(q.provenance.wall_time_seconds, p.provenance.wall_time_seconds);

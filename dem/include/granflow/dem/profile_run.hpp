@@ -7,7 +7,10 @@
 //   3. fix the bins (up to the flow's top) and the q6 cut-off (scene value, or the first minimum
 //      of the in-layer g(r) of the first measured state), then average `sets` consecutive
 //      windows of set_time, sampling every sample_interval;
-//   4. mean and standard deviation over the sets → io::Profiles.
+//   4. mean and standard deviation over the sets → io::Profiles, with the run's history of
+//      kinetic energy and mass-averaged vx from the tilt on (every observation_interval in the
+//      transient, every sample in the sets), each set's flow rate and its trend test
+//      (set_trend.hpp: "set_trend" = none / drifting — a transient that passed step 2 shows here).
 // Checkpoints (the whole simulation plus the measurement in progress) are written every
 // checkpoint_every of simulated time and at every stage end; a resumed run continues exactly
 // (bit-identical with one thread). Snapshots, when asked for, do not change the run.
@@ -28,7 +31,7 @@ struct ProfileRunOptions {
   bool resume = false;                   // continue from checkpoint_path
   ProgressCallback progress;
   double progress_interval = 1.0;        // wall seconds
-  SteadyStateCriterion steady;
+  SteadyStateCriterion steady;           // thresholds; the window is the scene's run.steady_window
   double observation_interval = 0.5;     // simulated time between steady-state observations
   io::Provenance provenance;             // version and command line of the run
   // Called every snapshot_every of simulated time after the tilt (0: never).

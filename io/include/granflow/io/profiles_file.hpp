@@ -5,6 +5,9 @@
 //   /mean/<field>, /std/<field> [ny][nz], mean and standard deviation over the sets
 //   /fine/y, /fine/number_density   fine bins in y, [n_fine][nz]
 //   /measurement  attributes: steady-state time, q6 cut-off, sets, ... (numbers and strings)
+//   /history/<series>           the run's time series from the tilt on (time, kinetic_energy,
+//                               flow_velocity); optional
+//   /sets/flow_rate             the volume flow rate Σ φ vx ΔyΔz of each averaging set; optional
 //   /provenance   version, command line, wall time, threads, particle_steps_per_second
 #include <map>
 #include <string>
@@ -25,6 +28,8 @@ struct Profiles {
   SectionMap fine_number_density;
   std::map<std::string, double> measurement;
   std::map<std::string, std::string> measurement_notes;
+  std::map<std::string, Eigen::VectorXd> history;
+  Eigen::VectorXd set_flow_rate;
   Provenance provenance;
 
   std::size_t ny() const { return static_cast<std::size_t>(y.size()); }

@@ -37,6 +37,7 @@ struct RunSpec {
   std::int64_t seed = 1;
   double sample_interval = 0.5;    // time between measurement samples inside the windows
   double max_steady_wait = 2000.0; // give up waiting for a steady state after this long
+  double steady_window = 100.0;    // the steady-state test's window (dem/steady_state.hpp)
 };
 
 struct MeasureSpec {
