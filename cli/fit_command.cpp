@@ -27,6 +27,7 @@ struct FitCommandOptions {
   double robust_scale = 0.0;
   double mu_std_floor = 1e-3, phi_std_floor = 1e-3;
   std::string covariance = "scaled";
+  std::string measure = "invariant";
   bool check = false;
   double check_tolerance = 0.1;
   std::size_t worst = 5;
@@ -120,10 +121,11 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   else if (options.covariance == "absolute") fit_options.covariance = CovarianceScaling::absolute;
   else throw Error("--covariance: unknown scaling '" + options.covariance + "' (choose scaled or absolute)");
   validate(options.rules);
+  const FrictionMeasure measure = parse_friction_measure(options.measure);
 
   FitData bins;
   for (const std::string& input : options.inputs) {
-    FitData more = read_fit_data(input);
+    FitData more = read_fit_data(input, measure);
     bins.insert(bins.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
   }
   BinSelection selection = select_bins(bins, options.rules);
@@ -132,6 +134,7 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   std::vector<StateFit> fits = fit_rheology(
       {{"disordered", std::move(selection.disordered)}, {"ordered", std::move(selection.ordered)}}, fit_options);
   RheologyFile file = make_rheology_file(fits[0], fits[1]);
+  file.measure = measure;
   if (!(file.rheology.ordered.q6 > file.rheology.disordered.q6))
     throw Error("fit: the ordered bins' mean q6 does not exceed the disordered bins' (check the thresholds)");
   print_table(fits);
@@ -167,6 +170,10 @@ void add_fit_command(CLI::App& app, const Invocation& invocation) {
   fit->add_option("--phi-std-floor", o->phi_std_floor, "Weights are 1/max(phi_std, this)")->capture_default_str();
   fit->add_option("--covariance", o->covariance,
                   "scaled: standard errors scaled by the reduced chi-square; absolute: std taken as the true sigma")
+      ->capture_default_str();
+  fit->add_option("--measure", o->measure,
+                  "Friction measure: invariant (mu = |tau|/P, the paper's) or continuum (the continuum closure's "
+                  "|(sxy, sxz)|/P_hydrostatic and its I; use it for predictions)")
       ->capture_default_str();
   fit->add_flag("--check", o->check, "Compare the fitted q6-weighted model with every flowing bin");
   fit->add_option("--check-tolerance", o->check_tolerance, "Relative tolerance of the model check")->capture_default_str();

@@ -78,14 +78,15 @@ void add_plot_command(CLI::App& app, const Invocation&) {
     fitting::SelectionRules rules;
     rules.disordered_q6_max = o->disordered_below;
     rules.ordered_q6_min = o->ordered_above;
+    // The points in the rheology file's own friction measure.
+    fitting::RheologyFile r = fitting::read_rheology_file(o->rheology);
     fitting::FitData bins;
     for (const auto& path : o->profiles) {
-      fitting::FitData more = fitting::read_fit_data(path);
+      fitting::FitData more = fitting::read_fit_data(path, r.measure);
       bins.insert(bins.end(), more.begin(), more.end());
     }
     std::vector<RheologyPoint> points;
     for (const fitting::FitBin& b : fitting::select_bins(bins, rules).flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
-    fitting::RheologyFile r = fitting::read_rheology_file(o->rheology);
     std::cout << rheology_figure(points, r.rheology, o->disordered_below, o->ordered_above, o->folder) << "\n"
               << parity_figure(points, r.rheology, o->disordered_below, o->ordered_above, o->folder) << "\n";
   });

@@ -3,6 +3,7 @@ add_library(granflow_fitting
   src/bin_selection.cpp
   src/csv_data.cpp
   src/fit_data.cpp
+  src/friction_measure.cpp
   src/initial_guess.cpp
   src/model_check.cpp
   src/profile_data.cpp

@@ -44,7 +44,7 @@ double free_surface_height(const Eigen::VectorXd& y, const Eigen::VectorXd& phi,
   return 0.0;  // not reached: the largest value is ≥ half
 }
 
-FitData profile_bins(const io::Profiles& profiles, const std::string& source) {
+FitData profile_bins(const io::Profiles& profiles, const std::string& source, FrictionMeasure measure) {
   for (const ProfileField& f : kFields) {
     if (!profiles.mean.count(f.name) || !profiles.std.count(f.name)) {
       throw Error(source + ": has no /mean/" + std::string(f.name) + " and /std/" + f.name +
@@ -55,6 +55,8 @@ FitData profile_bins(const io::Profiles& profiles, const std::string& source) {
   const std::size_t ny = profiles.ny(), nz = profiles.nz();
   const double bin_dy = ny > 1 ? profiles.y[1] - profiles.y[0] : profiles.scene.measure.bin_dy;
   const io::SectionMap& phi = profiles.mean.at("phi");
+  std::optional<ContinuumMeasure> continuum;
+  if (measure == FrictionMeasure::continuum) continuum = continuum_measure(profiles, source);
   FitData bins;
   bins.reserve(ny * nz);
   for (std::size_t iz = 0; iz < nz; ++iz) {
@@ -72,6 +74,7 @@ FitData profile_bins(const io::Profiles& profiles, const std::string& source) {
           throw Error(bin.origin + ": /mean/" + f.name + " = " + std::to_string(bin.*f.mean) + " is negative");
         if (spread < 0.0) throw Error(bin.origin + ": /std/" + f.name + " = " + std::to_string(spread) + " is negative");
       }
+      if (continuum) bin.I = continuum->I(r, c), bin.mu = continuum->mu(r, c), bin.mu_std = continuum->mu_std(r, c);
       bin.height = profiles.y[r];  // the base is y = 0 (DESIGN.md "Bumpy base")
       bin.depth = H - profiles.y[r];
       bins.push_back(std::move(bin));
@@ -80,6 +83,8 @@ FitData profile_bins(const io::Profiles& profiles, const std::string& source) {
   return bins;
 }
 
-FitData read_profile_data(const std::string& path) { return profile_bins(io::read_profiles(path), path); }
+FitData read_profile_data(const std::string& path, FrictionMeasure measure) {
+  return profile_bins(io::read_profiles(path), path, measure);
+}
 
 }  // namespace granflow::fitting

@@ -113,6 +113,12 @@ RheologyFile parse_rheology(const std::string& json_text, const std::string& sou
     throw Error(source + ": interpolation \"" + interpolation + "\" is not supported (only \"linear_q6\")");
   if (!(file.rheology.ordered.q6 > file.rheology.disordered.q6))
     throw Error(source + ": ordered.q6 must be larger than disordered.q6 for the linear_q6 interpolation");
+  const std::string measure = root.value("friction_measure", std::string("invariant"));
+  try {
+    file.measure = parse_friction_measure(measure);
+  } catch (const Error& e) {
+    throw Error(source + ": friction_measure: " + e.what());
+  }
   return file;
 }
 
@@ -129,6 +135,7 @@ std::string rheology_to_json(const RheologyFile& file) {
   root["disordered"] = write_state(file.rheology.disordered, file.disordered_fit);
   root["ordered"] = write_state(file.rheology.ordered, file.ordered_fit);
   root["interpolation"] = "linear_q6";
+  root["friction_measure"] = friction_measure_name(file.measure);
   return root.dump(2) + "\n";
 }
 

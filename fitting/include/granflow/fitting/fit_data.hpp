@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "granflow/fitting/friction_measure.hpp"
+
 namespace granflow::fitting {
 
 constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
@@ -30,7 +32,8 @@ struct FitBin {
 
 using FitData = std::vector<FitBin>;
 
-// Reads one input: a CSV file (name ending in .csv, any case) or a profiles HDF5 file.
-FitData read_fit_data(const std::string& path);
+// Reads one input: a CSV file (name ending in .csv, any case) or a profiles HDF5 file. The
+// friction measure (friction_measure.hpp) applies to profiles; a CSV's columns are taken as given.
+FitData read_fit_data(const std::string& path, FrictionMeasure measure = FrictionMeasure::invariant);
 
 }  // namespace granflow::fitting

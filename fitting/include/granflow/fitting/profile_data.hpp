@@ -6,6 +6,7 @@
 #include <string>
 
 #include "granflow/fitting/fit_data.hpp"
+#include "granflow/fitting/friction_measure.hpp"
 #include "granflow/io/profiles_file.hpp"
 
 namespace granflow::fitting {
@@ -18,8 +19,10 @@ double free_surface_height(const Eigen::VectorXd& y, const Eigen::VectorXd& phi,
 // Bins of a profiles struct; source names it in messages. A file without q6 (or another of the
 // four fields) is an Error. Bins with a NaN mean or std are kept (select_bins drops them as
 // undefined); a negative μ, φ, q6 or std is an Error naming the bin. Negative I is kept: it is
-// below any I floor, so select_bins drops it as not flowing.
-FitData profile_bins(const io::Profiles& profiles, const std::string& source);
-FitData read_profile_data(const std::string& path);
+// below any I floor, so select_bins drops it as not flowing. With the continuum measure
+// (friction_measure.hpp) I, μ and μ's std are the continuum's I_c, μ_c instead.
+FitData profile_bins(const io::Profiles& profiles, const std::string& source,
+                     FrictionMeasure measure = FrictionMeasure::invariant);
+FitData read_profile_data(const std::string& path, FrictionMeasure measure = FrictionMeasure::invariant);
 
 }  // namespace granflow::fitting

@@ -5,12 +5,14 @@
 // stderr, n_points and rms are optional (the paper's Table I has none). A fit also writes, all
 // optional: rms_mu, rms_phi (absolute RMS residuals; rms is that of the whitened residuals),
 // correlation {parameters: [names], matrix: [[...]]} (null where unavailable), at_bound and
-// shared (parameter names).
+// shared (parameter names). "friction_measure": "invariant" (default, the paper's μ = |τ|/P) or
+// "continuum" (friction_measure.hpp) says which μ and I the parameters describe.
 #include <vector>
 #include <map>
 #include <optional>
 #include <string>
 
+#include "granflow/fitting/friction_measure.hpp"
 #include "granflow/fitting/rheology.hpp"
 
 namespace granflow::fitting {
@@ -28,6 +30,7 @@ struct StateFitSummary {
 struct RheologyFile {
   Rheology rheology;
   StateFitSummary disordered_fit, ordered_fit;
+  FrictionMeasure measure = FrictionMeasure::invariant;
   std::string source;  // path it was read from, for messages
 };
 
