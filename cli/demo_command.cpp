@@ -1,9 +1,11 @@
 // granflow demo: the whole pipeline on the shipped data, with no arguments.
-//   1. fit the ordered and disordered rheology to every shipped DEM profile (data/profiles);
-//      a state with too few bins in the shipped data takes the paper's Table I values, and the
-//      table says so;
-//   2. print the fitted rheology beside the paper's Table I;
-//   3. predict each shipped profile's own scene with its q6 map and compare with the DEM;
+//   1. fit the ordered and disordered rheology to every shipped DEM profile (data/profiles), in
+//      both friction measures (fitting/friction_measure.hpp): the paper's invariant μ = |τ|/P and
+//      the continuum closure's; a state with too few bins in the shipped data takes the paper's
+//      Table I values, and the table says so;
+//   2. print the invariant fit beside the paper's Table I, and the continuum fit;
+//   3. predict each shipped profile's own scene with its q6 map and compare with the DEM — with
+//      the continuum fit, the invariant fit and Table I;
 //   4. draw the paper's figures into ./granflow-demo and say where.
 #include <algorithm>
 #include <cmath>
@@ -66,8 +68,31 @@ StateResult fit_state(const std::string& name, const fitting::FitData& bins, con
   return r;
 }
 
-void print_comparison(const StateResult& dis, const StateResult& ord, const fitting::Rheology& paper) {
-  std::printf("\nrheology: fitted to the shipped DEM profiles (± one standard error) beside the paper's Table I\n");
+// Both states fitted in one friction measure.
+struct MeasureFit {
+  fitting::FrictionMeasure measure;
+  fitting::BinSelection selection;
+  StateResult dis, ord;
+  fitting::Rheology rheology;
+};
+
+MeasureFit fit_measure(fitting::FrictionMeasure measure, const std::vector<io::Profiles>& runs,
+                       const std::vector<fs::path>& paths, const fitting::Rheology& paper) {
+  fitting::FitData bins;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    fitting::FitData more = fitting::profile_bins(runs[r], paths[r].string(), measure);
+    bins.insert(bins.end(), more.begin(), more.end());
+  }
+  MeasureFit f{measure, fitting::select_bins(bins, fitting::SelectionRules{}), {}, {}, {}};
+  f.dis = fit_state("disordered", f.selection.disordered, paper.disordered);
+  f.ord = fit_state("ordered", f.selection.ordered, paper.ordered);
+  f.rheology = {f.dis.parameters, f.ord.parameters};
+  if (!(f.rheology.ordered.q6 > f.rheology.disordered.q6)) f.rheology.ordered.q6 = paper.ordered.q6;
+  return f;
+}
+
+void print_comparison(const char* title, const StateResult& dis, const StateResult& ord, const fitting::Rheology& paper) {
+  std::printf("\n%s\n", title);
   std::printf("%-11s %-6s %5s", "state", "source", "n");
   for (fitting::Parameter p : fitting::kParameters) std::printf(" %-15s", fitting::parameter_name(p));
   std::printf(" %-6s\n", "q6");
@@ -101,40 +126,43 @@ void run_demo() {
   std::printf("granflow demo — DEM profiles → fitted q6-weighted rheology → continuum prediction → comparison\n");
   if (paths.empty()) throw Error("demo: no profiles under " + (data / "profiles").string());
   std::vector<io::Profiles> runs;
-  fitting::FitData bins;
   for (const fs::path& p : paths) {
     runs.push_back(io::read_profiles(p.string()));
-    fitting::FitData more = fitting::profile_bins(runs.back(), p.string());
-    bins.insert(bins.end(), more.begin(), more.end());
     std::printf("  %s: N = %lld, beta = %g, mu_pw = %g, %lld sets of %g, steady state %s\n", p.filename().c_str(),
                 static_cast<long long>(runs.back().scene.particles.count), runs.back().scene.channel.inclination_deg,
                 runs.back().scene.channel.wall_friction, static_cast<long long>(runs.back().scene.run.sets),
                 runs.back().scene.run.set_time, runs.back().measurement_notes.at("steady_state").c_str());
   }
 
-  // 1–2. The fit, beside the paper.
-  fitting::SelectionRules rules;
-  fitting::BinSelection selection = fitting::select_bins(bins, rules);
+  // 1–2. The fits, the paper's measure beside the paper.
+  const fitting::SelectionRules rules;
+  const MeasureFit invariant = fit_measure(fitting::FrictionMeasure::invariant, runs, paths, paper.rheology);
+  const MeasureFit continuum = fit_measure(fitting::FrictionMeasure::continuum, runs, paths, paper.rheology);
+  const fitting::BinSelection& selection = invariant.selection;
   std::printf("\nbins: %zu, flowing %zu, disordered (q6 < %g) %zu, ordered (q6 > %g) %zu\n", selection.total,
               selection.flowing.size(), rules.disordered_q6_max, selection.disordered.size(), rules.ordered_q6_min,
               selection.ordered.size());
-  StateResult dis = fit_state("disordered", selection.disordered, paper.rheology.disordered);
-  StateResult ord = fit_state("ordered", selection.ordered, paper.rheology.ordered);
-  print_comparison(dis, ord, paper.rheology);
-  fitting::Rheology fitted{dis.parameters, ord.parameters};
-  if (!(fitted.ordered.q6 > fitted.disordered.q6)) fitted.ordered.q6 = paper.rheology.ordered.q6;
+  print_comparison("rheology, invariant measure mu = |tau|/P (the paper's): fitted to the shipped DEM profiles "
+                   "(± one standard error) beside the paper's Table I",
+                   invariant.dis, invariant.ord, paper.rheology);
+  print_comparison("rheology, continuum measure mu = |(sxy, sxz)|/P_hydrostatic (what the continuum closure "
+                   "relates; used for the predictions)",
+                   continuum.dis, continuum.ord, paper.rheology);
 
   // 3. Predict each profile's scene and compare.
-  std::printf("\nvalidation: each shipped scene predicted with the fitted rheology and its own q6 map\n");
-  std::vector<std::pair<std::string, ValidationRun>> validations;
-  for (std::size_t r = 0; r < runs.size(); ++r)
-    validations.emplace_back(paths[r].stem().string(), validate_profiles(runs[r], fitted));
-  print_validation_table(validations);
-  std::printf("\nthe same with the paper's Table I rheology, for comparison\n");
-  std::vector<std::pair<std::string, ValidationRun>> with_paper;
-  for (std::size_t r = 0; r < runs.size(); ++r)
-    with_paper.emplace_back(paths[r].stem().string(), validate_profiles(runs[r], paper.rheology));
-  print_validation_table(with_paper);
+  auto validate_all = [&](const char* title, const fitting::Rheology& rheology) {
+    std::printf("\n%s\n", title);
+    std::vector<std::pair<std::string, ValidationRun>> v;
+    for (std::size_t r = 0; r < runs.size(); ++r) v.emplace_back(paths[r].stem().string(), validate_profiles(runs[r], rheology));
+    print_validation_table(v);
+    return v;
+  };
+  const auto validations =
+      validate_all("validation: each shipped scene predicted with the continuum-measure fit and its own q6 map",
+                   continuum.rheology);
+  validate_all("the same with the invariant-measure fit (the paper's mu, used as if it were the closure's)",
+               invariant.rheology);
+  validate_all("the same with the paper's Table I rheology", paper.rheology);
 
   // 4. Figures.
   std::vector<ProfileRun> series;
@@ -143,8 +171,8 @@ void run_demo() {
   std::vector<RheologyPoint> points;
   for (const fitting::FitBin& b : selection.flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
   std::vector<std::string> figures = {centreline_profiles_figure(series, out.string()),
-                                      rheology_figure(points, fitted, rules.disordered_q6_max, rules.ordered_q6_min, out.string()),
-                                      parity_figure(points, fitted, rules.disordered_q6_max, rules.ordered_q6_min, out.string())};
+                                      rheology_figure(points, invariant.rheology, rules.disordered_q6_max, rules.ordered_q6_min, out.string()),
+                                      parity_figure(points, invariant.rheology, rules.disordered_q6_max, rules.ordered_q6_min, out.string())};
   for (std::size_t r = 0; r < runs.size(); ++r)
     figures.push_back(cross_section_figure(series[r], out.string(), "cross_section_" + paths[r].stem().string()));
   std::printf("\nfigures (PNG, with their gnuplot scripts) in %s:\n", out.c_str());

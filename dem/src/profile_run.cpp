@@ -96,6 +96,7 @@ struct FlowHistory {
     flow_velocity.push_back(o.flow_velocity);
   }
   void save(io::Hdf5Writer& out) const {
+    if (time.empty()) return;
     out.write("/history/time", time);
     out.write("/history/kinetic_energy", kinetic_energy);
     out.write("/history/flow_velocity", flow_velocity);
@@ -108,6 +109,7 @@ struct FlowHistory {
     flow_velocity = in.read_doubles("/history/flow_velocity");
   }
   std::map<std::string, Eigen::VectorXd> series() const {
+    if (time.empty()) return {};
     auto vector = [](const std::vector<double>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size())).eval(); };
     return {{"time", vector(time)}, {"kinetic_energy", vector(kinetic_energy)}, {"flow_velocity", vector(flow_velocity)}};
   }
