@@ -5,6 +5,10 @@
 // stage end; --resume continues from there exactly. --snapshots EVERY appends LAMMPS dump frames
 // to PROFILES.h5.snapshots.dump. On a terminal a status line shows the stage, simulated time,
 // particle-steps/s, ETA, kinetic energy and flow rate; otherwise only a summary line is printed.
+//
+// --engine lammps runs the same schedule through LAMMPS (dem/lammps_run.hpp: mpirun -np RANKS lmp)
+// in the work folder PROFILES.h5.lammps/ and coarse-grains its dumps with the same measurement
+// code; --deck-only writes the deck, the data file and a fixed-schedule run script there and stops.
 #include <unistd.h>
 
 #include <chrono>
@@ -15,6 +19,7 @@
 
 #include "commands.hpp"
 #include "granflow/dem/checkpoint.hpp"
+#include "granflow/dem/lammps_run.hpp"
 #include "granflow/dem/profile_run.hpp"
 #include "granflow/dem/snapshot.hpp"
 #include "granflow/io/error.hpp"
@@ -32,6 +37,9 @@ struct DemOptions {
   bool resume = false;
   double snapshot_every = 0.0;
   double checkpoint_every = 50.0;
+  std::string engine = "native";
+  int ranks = 1;
+  bool deck_only = false;
 };
 
 std::string duration_text(double seconds) {
@@ -55,6 +63,49 @@ dem::ProgressCallback terminal_progress() {
   };
 }
 
+void print_summary(const io::Scene& scene, const io::Profiles& profiles, const std::string& output_path,
+                   const std::string& unit) {
+  const bool steady = profiles.measurement_notes.at("steady_state") == "reached";
+  std::printf("granflow dem: wrote %s: %lld particles (base cut from a bed of packing fraction %.3f), %zu x %zu "
+              "bins, %lld sets of %g; steady state %s; %.3g particle-steps/s on %d %s%s, wall time %s\n",
+              output_path.c_str(), static_cast<long long>(scene.particles.count),
+              profiles.measurement.at("base_bed_packing_fraction"), profiles.ny(), profiles.nz(),
+              static_cast<long long>(scene.run.sets), scene.run.set_time,
+              steady ? ("reached " + std::to_string(profiles.measurement.at("steady_state_time")) + " after the tilt").c_str()
+                     : "NOT reached (averages of a transient)",
+              profiles.provenance.particle_steps_per_second, profiles.provenance.threads, unit.c_str(),
+              profiles.provenance.threads == 1 ? "" : "s", duration_text(profiles.provenance.wall_time_seconds).c_str());
+}
+
+// --engine lammps: the same schedule through LAMMPS in OUTPUT.lammps/ (or only its deck).
+void run_lammps(const io::Scene& scene, const DemOptions& options, const Invocation& invocation) {
+  if (options.ranks < 1) throw Error("dem: --ranks must be at least 1 (got " + std::to_string(options.ranks) + ")");
+  if (options.resume || options.snapshot_every > 0.0)
+    throw Error("dem: --resume and --snapshots are for the native engine (LAMMPS keeps restarts and dumps in " +
+                options.output_path + ".lammps/)");
+  const std::string folder = options.output_path + ".lammps";
+  if (options.deck_only) {
+    dem::write_lammps_work_folder(scene, folder, options.ranks);
+    std::printf("granflow dem: wrote the LAMMPS deck, data file and run script to %s/ (run: sh %s/run.sh, then "
+                "granflow profiles %s/dumps/*.dump --scene %s -o %s)\n",
+                folder.c_str(), folder.c_str(), folder.c_str(), options.scene_path.c_str(), options.output_path.c_str());
+    return;
+  }
+  dem::LammpsRunOptions run;
+  run.ranks = options.ranks;
+  run.work_folder = folder;
+  run.provenance = io::make_provenance(invocation.argc, invocation.argv);
+  if (isatty(STDERR_FILENO))
+    run.progress = [](const dem::Progress& p) {
+      std::fprintf(stderr, "\r%-20s t = %.1f after the tilt   ", p.stage.c_str(), p.time);
+      std::fflush(stderr);
+    };
+  io::Profiles profiles = dem::run_lammps_profiles(scene, run);
+  if (run.progress) std::fprintf(stderr, "\n");
+  io::write_profiles(options.output_path, profiles);
+  print_summary(scene, profiles, options.output_path, "LAMMPS rank");
+}
+
 void run_dem(const DemOptions& options, const Invocation& invocation) {
   const io::Scene scene = io::read_scene_file(options.scene_path);
   if (!(options.checkpoint_every > 0.0))
@@ -64,6 +115,11 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
   const std::filesystem::path output(options.output_path);
   if (!output.parent_path().empty() && !std::filesystem::is_directory(output.parent_path()))
     throw Error(options.output_path + ": the output folder does not exist");
+  if (options.engine == "lammps") {
+    run_lammps(scene, options, invocation);
+    return;
+  }
+  if (options.deck_only) throw Error("dem: --deck-only needs --engine lammps");
 
   dem::ProfileRunOptions run;
   run.threads = options.threads;
@@ -88,16 +144,7 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
   io::Profiles profiles = dem::run_profiles(scene, run);
   if (run.progress) std::fprintf(stderr, "\n");
   io::write_profiles(options.output_path, profiles);
-  const bool steady = profiles.measurement_notes.at("steady_state") == "reached";
-  std::printf("granflow dem: wrote %s: %lld particles (base cut from a bed of packing fraction %.3f), %zu x %zu "
-              "bins, %lld sets of %g; steady state %s; %.3g particle-steps/s on %d thread%s, wall time %s\n",
-              options.output_path.c_str(), static_cast<long long>(scene.particles.count),
-              profiles.measurement.at("base_bed_packing_fraction"), profiles.ny(), profiles.nz(),
-              static_cast<long long>(scene.run.sets), scene.run.set_time,
-              steady ? ("reached " + std::to_string(profiles.measurement.at("steady_state_time")) + " after the tilt").c_str()
-                     : "NOT reached (averages of a transient)",
-              profiles.provenance.particle_steps_per_second, profiles.provenance.threads,
-              profiles.provenance.threads == 1 ? "" : "s", duration_text(profiles.provenance.wall_time_seconds).c_str());
+  print_summary(scene, profiles, options.output_path, "thread");
 }
 
 }  // namespace
@@ -113,6 +160,12 @@ void add_dem_command(CLI::App& app, const Invocation& invocation) {
                   "Append a particle snapshot (LAMMPS text dump, OUTPUT.snapshots.dump) every this many time units");
   dem->add_option("--checkpoint-every", options->checkpoint_every, "Simulated time between checkpoints")
       ->capture_default_str();
+  dem->add_option("--engine", options->engine, "DEM engine: native, or lammps (mpirun -np RANKS lmp)")
+      ->check(CLI::IsMember({"native", "lammps"}))
+      ->capture_default_str();
+  dem->add_option("--ranks", options->ranks, "MPI ranks of the LAMMPS engine")->capture_default_str();
+  dem->add_flag("--deck-only", options->deck_only,
+                "With --engine lammps: write the deck, data file and run script to OUTPUT.lammps/ and stop");
   dem->callback([options, invocation] { run_dem(*options, invocation); });
 }
 

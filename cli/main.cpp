@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   using namespace granflow::cli;
   CLI::App app{"granflow: dense granular flow in inclined channels, from DEM to a continuum prediction.\n"
                "  dem       simulate the channel and write coarse-grained profiles (HDF5)\n"
+               "  profiles  coarse-grain LAMMPS dumps into profiles (HDF5)\n"
                "  fit       fit the ordered and disordered mu(I), phi(I) rheology (JSON)\n"
                "  predict   solve the continuum cross-section flow (HDF5 field)\n"
                "  validate  compare a prediction with DEM profiles\n"
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Invocation invocation{argc, argv};
   add_dem_command(app, invocation);
+  add_profiles_command(app, invocation);
   add_fit_command(app, invocation);
   add_predict_command(app, invocation);
   add_validate_command(app, invocation);
@@ -27,7 +29,7 @@ int main(int argc, char** argv) {
   add_demo_command(app, invocation);
   if (argc > 1 && argv[1][0] != '-' && app.get_subcommands([&](CLI::App* c) { return c->get_name() == argv[1]; }).empty()) {
     std::cerr << "granflow: unknown command '" << argv[1]
-              << "' (commands: dem, fit, predict, validate, plot, demo; see granflow --help)\n";
+              << "' (commands: dem, profiles, fit, predict, validate, plot, demo; see granflow --help)\n";
     return kExitUsage;
   }
   try {

@@ -4,6 +4,11 @@ add_library(granflow_dem
   src/checkpoint.cpp
   src/coarse_grain.cpp
   src/contacts.cpp
+  src/lammps_deck.cpp
+  src/lammps_dump.cpp
+  src/lammps_profiles.cpp
+  src/lammps_run.cpp
+  src/measurement_setup.cpp
   src/neighbour_list.cpp
   src/particle_insertion.cpp
   src/particle_state.cpp

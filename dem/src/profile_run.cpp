@@ -8,7 +8,7 @@
 
 #include "granflow/dem/checkpoint.hpp"
 #include "granflow/dem/coarse_grain.hpp"
-#include "granflow/dem/q6.hpp"
+#include "granflow/dem/measurement_setup.hpp"
 #include "granflow/dem/settling.hpp"
 #include "granflow/dem/simulation_frame.hpp"
 #include "granflow/io/error.hpp"
@@ -79,23 +79,6 @@ FlowObservation observe(const Simulation& sim) {
   return {sim.time(), sim.kinetic_energy() / double(s.size()), p / m};
 }
 
-// Top of the flowing material: the highest particle surface.
-double flow_top(const Simulation& sim) {
-  const ParticleState& s = sim.particles();
-  double top = 0.0;
-  for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.y[i] + s.radius[i]);
-  return top;
-}
-
-CoarseGrainOptions coarse_grain_options(const io::Scene& scene, const RunState& state) {
-  CoarseGrainOptions o;
-  o.fields.insert(scene.measure.fields.begin(), scene.measure.fields.end());
-  o.q6_rule = {state.q6_cutoff, scene.measure.q6_layer_height};
-  o.forward_shear_rate = scene.measure.shear_rate_scheme == "forward";
-  o.diameter = scene.particles.diameter;
-  return o;
-}
-
 }  // namespace
 
 io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& options) {
@@ -106,9 +89,8 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   std::optional<CrossSectionAccumulator> accumulator;
   std::optional<BinGrid> grid;
   auto make_measurement = [&] {
-    grid = BinGrid::make(scene.channel.length, scene.channel.width, state.bin_height, scene.measure.bin_dy,
-                         scene.measure.bin_dz, scene.measure.fine_dy);
-    accumulator.emplace(*grid, coarse_grain_options(scene, state));
+    grid = measurement_grid(scene, state.bin_height);
+    accumulator.emplace(*grid, coarse_grain_options(scene, state.q6_cutoff));
   };
 
   if (options.resume) {
@@ -187,16 +169,12 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
       advance(std::min(options.steady.window, latest - sim->time()), "transient", options.observation_interval, watch);
     state.steady_time = steady ? sim->time() : NAN;
     // Bins and the q6 cut-off are fixed on the state that starts the measurement.
-    state.bin_height = flow_top(*sim) + scene.measure.bin_dy;
-    if (scene.measure.q6_cutoff > 0.0) {
-      state.q6_cutoff = scene.measure.q6_cutoff;
-      state.q6_cutoff_source = "scene";
-    } else {
-      MeasurementFrame frame;
-      fill_frame(*sim, false, frame);
-      state.q6_cutoff = first_minimum(in_layer_pair_distribution(frame, scene.measure.q6_layer_height));
-      state.q6_cutoff_source = "first minimum of the in-layer g(r)";
-    }
+    MeasurementFrame start;
+    fill_frame(*sim, false, start);
+    const MeasurementSetup setup = measurement_setup(scene, start);
+    state.bin_height = setup.bin_height;
+    state.q6_cutoff = setup.q6_cutoff;
+    state.q6_cutoff_source = setup.q6_cutoff_source;
     state.stage = "measuring";
     state.set_start = sim->time();
     make_measurement();
@@ -206,8 +184,7 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   if (state.stage == "measuring") {
     MeasurementFrame frame;
     // Contacts are listed only when a stress field is asked for.
-    const bool contacts = scene.measure.fields.empty() ||
-                          FieldNeeds::for_fields({scene.measure.fields.begin(), scene.measure.fields.end()}).stress;
+    const bool contacts = measurement_needs_contacts(scene);
     auto sample = [&](const Simulation& s) {
       fill_frame(s, contacts, frame);
       accumulator->add_sample(frame);
