@@ -13,6 +13,7 @@
 //   stage measure  read a restart; run `steps`, dumping particles and contacts every sample
 //                  interval to `dumps`/particles.STEP.dump and contacts.STEP.dump.
 //   reset_clock 1  resets the timestep to 0 before the run (the tilt, the measurement start).
+//   read_data 1    reads the state as a data file in any stage (e.g. to dump a given state).
 //
 // Atoms: flowing particle with granflow id k is LAMMPS id k+1, type 1; base sphere b is id N+1+b,
 // type 2. atom_style sphere, density ρp = 6/π (m = 1 for d = 1), so LAMMPS's m = ρ π d³/6 is

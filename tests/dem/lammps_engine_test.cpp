@@ -1,0 +1,153 @@
+// The LAMMPS engine end to end (skipped when LAMMPS is not installed): the deck dumps a known
+// configuration that coarse-grains to the native engine's own fields for the same particles to
+// round-off, the staged `granflow dem --engine lammps` run writes profiles, and without LAMMPS the
+// command says `make deps-lammps` (exit 2).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "../cli/run_granflow.hpp"
+#include "../io/test_files.hpp"
+#include "granflow/dem/coarse_grain.hpp"
+#include "granflow/dem/lammps_deck.hpp"
+#include "granflow/dem/lammps_dump.hpp"
+#include "granflow/dem/simulation_frame.hpp"
+#include "granflow/io/profiles_file.hpp"
+#include "lammps_installed.hpp"
+
+namespace granflow::dem {
+namespace {
+
+using ::testing::HasSubstr;
+
+// d = 1 particles (so every pair has the nominal m_eff = 1/2 and every wall contact m_eff = 1,
+// where the LAMMPS rates reproduce the native dashpots exactly) in four overlapping layers on the
+// scene's bumpy base: rows of 7 along the periodic x (spacing 6/7), 6 across z (spacing 0.98, the
+// first row pressed 0.01 into the wall z = −3), layers 0.97 apart from y = 0.75 (the bottom one pressed into the base), small jitter. The bottom layer
+// rests on the base with zero velocity (no dashpot against the base: granflow treats base spheres as
+// infinitely massive, LAMMPS as spheres of mass (1 + √2) m — equal dashpots only at m_i = m, which
+// holds here, but resting particles keep the test independent of that); the others move and spin.
+Simulation known_configuration(const io::Scene& scene) {
+  std::mt19937_64 rng(7);
+  const BumpyBase base = make_bumpy_base(scene.channel.length, scene.channel.width, scene.channel.base_thickness, 1.0, rng);
+  std::uniform_real_distribution<double> jitter(-0.004, 0.004), speed(-0.3, 0.3);
+  ParticleState s;
+  std::int64_t id = 0;
+  for (int layer = 0; layer < 4; ++layer)
+    for (int k = 0; k < 6; ++k)
+      for (int i = 0; i < 7; ++i) {
+        s.add(id++, (i + 0.5) * 6.0 / 7.0 + jitter(rng), 0.75 + 0.97 * layer + jitter(rng), -2.51 + 0.98 * k + jitter(rng),
+              1.0, io::kParticleDensity);
+        if (layer == 0) continue;
+        s.vx.back() = speed(rng), s.vy.back() = speed(rng), s.vz.back() = speed(rng);
+        s.wx.back() = speed(rng), s.wy.back() = speed(rng), s.wz.back() = speed(rng);
+      }
+  const Model model = model_from_scene(scene);
+  NeighbourList list;
+  list.build(s, base, model.length, model.width, model.skin, 1);
+  std::ostringstream rng_state;
+  rng_state << rng;
+  return Simulation(model, std::move(s), base, std::move(list), 0.0, 0, rng_state.str(), 1);
+}
+
+TEST(LammpsEngine, DumpOfAKnownConfigurationCoarseGrainsToTheNativeFieldsToRoundOff) {
+  GRANFLOW_SKIP_WITHOUT_LAMMPS();
+  ::granflow::testing::ScratchFolder folder;
+  const io::Scene scene = io::parse_scene(
+      "[channel]\nlength = 6.0\nwidth = 6.0\nwall_friction = 0.15\n[particles]\ncount = 168\npolydispersity = 0.0\n"
+      "[measure]\nq6_cutoff = 1.4\nbin_dy = 0.5\n",
+      "known.toml");
+  const Simulation sim = known_configuration(scene);
+  write_lammps_data(folder.file("known.data"), sim);
+  std::ofstream(folder.file("in.granflow")) << lammps_deck(scene, LammpsSchedule{});
+  std::filesystem::create_directories(folder.file("dumps"));
+  // The measurement stage on the data file, zero steps: one dump of this very state.
+  ASSERT_EQ(::granflow::testing::run_deck(folder.file(""),
+                                          "-var stage measure -var read_data 1 -var state known.data -var steps 0 -var out end.restart"),
+            0);
+  const auto particles = index_lammps_dump(folder.file("dumps/particles.000000000000.dump"));
+  const auto contacts = index_lammps_dump(folder.file("dumps/contacts.000000000000.dump"));
+  const MeasurementFrame lammps = read_lammps_frame(scene, particles.at(0), &contacts.at(0));
+  MeasurementFrame native;
+  fill_frame(sim, true, native);
+  ASSERT_EQ(lammps.size(), native.size());
+  ASSERT_EQ(lammps.contacts.size(), native.contacts.size());
+  std::size_t walls = 0, bases = 0;
+  for (const ContactRecord& c : native.contacts) walls += c.branch.x == 0.0 && c.branch.y == 0.0, bases += !c.both_flowing;
+  EXPECT_GT(walls, 10u);
+  EXPECT_GT(bases - walls, 10u);  // base contacts
+
+  const BinGrid grid = BinGrid::make(6.0, 6.0, 5.0, 0.5, 1.0, 0.05);
+  CoarseGrainOptions options;
+  options.q6_rule = {1.4, 0.1};
+  CrossSectionAccumulator a(grid, options), b(grid, options);
+  a.add_sample(lammps);
+  b.add_sample(native);
+  const SetFields fa = a.finish(), fb = b.finish();
+  for (const char* name : {"phi", "vx", "vy", "vz", "u_rms", "q6", "q6_local", "stress_xx", "stress_xy", "stress_xz",
+                           "stress_yy", "stress_yz", "stress_zz", "pressure", "mu"}) {
+    const io::SectionMap& x = fa.maps.at(name);
+    const io::SectionMap& y = fb.maps.at(name);
+    const double scale = y.array().isNaN().select(0.0, y.array().abs()).maxCoeff();
+    ASSERT_GT(scale, 0.0) << name;
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      if (std::isnan(y.data()[i])) {
+        EXPECT_TRUE(std::isnan(x.data()[i])) << name << " bin " << i;
+        continue;
+      }
+      EXPECT_NEAR(x.data()[i], y.data()[i], 1e-11 * scale) << name << " bin " << i;
+    }
+  }
+}
+
+TEST(LammpsEngine, DemCommandRunsTheStagedScheduleThroughLammps) {
+  GRANFLOW_SKIP_WITHOUT_LAMMPS();
+  ::granflow::testing::ScratchFolder folder;
+  const std::string scene = folder.file("scene.toml"), out = folder.file("out.h5");
+  std::ofstream(scene) << "[channel]\nlength = 6.0\nwidth = 6.0\n[particles]\ncount = 150\n"
+                          "[run]\nsettle_time = 0.5\nmax_steady_wait = 0.5\nsets = 2\nset_time = 0.3\nsample_interval = 0.1\n";
+  const auto r = ::granflow::testing::run_granflow("dem " + scene + " -o " + out + " --engine lammps --ranks 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("on 1 LAMMPS rank"));
+  const io::Profiles p = io::read_profiles(out);
+  EXPECT_THAT(p.measurement_notes.at("engine"), HasSubstr("LAMMPS"));
+  EXPECT_GT(p.provenance.particle_steps_per_second, 0.0);
+  EXPECT_GT(p.measurement.at("tilt_time"), 2.0);  // settled for at least min_time (+ relaxation)
+  EXPECT_EQ(p.measurement.at("frames_left_out"), 0.0);
+  for (const char* field : {"vx", "phi", "q6", "pressure", "stress_xy"}) EXPECT_TRUE(p.mean.count(field)) << field;
+  // The bed carries its weight: the deepest flowing bins are dense and under pressure.
+  EXPECT_GT(p.mean.at("phi")(1, 2), 0.4);
+  EXPECT_GT(p.mean.at("pressure")(1, 2), 0.0);
+  // The work folder keeps the deck, logs and the last restart; the dumps were coarse-grained and removed.
+  EXPECT_TRUE(std::filesystem::exists(out + ".lammps/in.granflow"));
+  EXPECT_TRUE(std::filesystem::is_empty(out + ".lammps/dumps"));
+}
+
+TEST(LammpsEngine, WithoutLammpsTheCommandSaysHowToInstallIt) {
+  ::granflow::testing::ScratchFolder folder;
+  const std::string scene = folder.file("scene.toml"), out = folder.file("out.h5");
+  std::ofstream(scene) << "[particles]\ncount = 150\n";
+  const std::string command = "PATH=" + folder.file("") + " " + std::string(GRANFLOW_BINARY) + " dem " + scene + " -o " +
+                              out + " --engine lammps 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  char text[512] = {};
+  const std::size_t n = fread(text, 1, sizeof text - 1, pipe);
+  const int status = pclose(pipe);
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(std::string(text, n), "granflow: dem --engine lammps: lmp is not installed (make deps-lammps installs LAMMPS and "
+                                  "Open MPI; --deck-only writes the deck without running it)\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // --deck-only needs no LAMMPS.
+  const auto deck = ::granflow::testing::run_granflow("dem " + scene + " -o " + out + " --engine lammps --deck-only --ranks 8");
+  EXPECT_EQ(deck.exit_code, 0) << deck.output;
+  EXPECT_TRUE(std::filesystem::exists(out + ".lammps/run.sh"));
+}
+
+}  // namespace
+}  // namespace granflow::dem
