@@ -29,7 +29,7 @@ using ::testing::HasSubstr;
 // d = 1 particles (so every pair has the nominal m_eff = 1/2 and every wall contact m_eff = 1,
 // where the LAMMPS rates reproduce the native dashpots exactly) in four overlapping layers on the
 // scene's bumpy base: rows of 7 along the periodic x (spacing 6/7), 6 across z (spacing 0.98, the
-// first row pressed 0.01 into the wall z = −3), layers 0.97 apart from y = 0.75 (the bottom one pressed into the base), small jitter. The bottom layer
+// first row pressed 0.01 into the wall z = −3), layers 0.97 apart from y = 0.65 (the bottom one pressed into the base), small jitter. The bottom layer
 // rests on the base with zero velocity (no dashpot against the base: granflow treats base spheres as
 // infinitely massive, LAMMPS as spheres of mass (1 + √2) m — equal dashpots only at m_i = m, which
 // holds here, but resting particles keep the test independent of that); the others move and spin.
@@ -42,7 +42,7 @@ Simulation known_configuration(const io::Scene& scene) {
   for (int layer = 0; layer < 4; ++layer)
     for (int k = 0; k < 6; ++k)
       for (int i = 0; i < 7; ++i) {
-        s.add(id++, (i + 0.5) * 6.0 / 7.0 + jitter(rng), 0.75 + 0.97 * layer + jitter(rng), -2.51 + 0.98 * k + jitter(rng),
+        s.add(id++, (i + 0.5) * 6.0 / 7.0 + jitter(rng), 0.65 + 0.97 * layer + jitter(rng), -2.51 + 0.98 * k + jitter(rng),
               1.0, io::kParticleDensity);
         if (layer == 0) continue;
         s.vx.back() = speed(rng), s.vy.back() = speed(rng), s.vz.back() = speed(rng);
@@ -81,7 +81,7 @@ TEST(LammpsEngine, DumpOfAKnownConfigurationCoarseGrainsToTheNativeFieldsToRound
   std::size_t walls = 0, bases = 0;
   for (const ContactRecord& c : native.contacts) walls += c.branch.x == 0.0 && c.branch.y == 0.0, bases += !c.both_flowing;
   EXPECT_GT(walls, 10u);
-  EXPECT_GT(bases - walls, 10u);  // base contacts
+  EXPECT_GT(bases - walls, 10u);  // base contacts (the base top is uneven)
 
   const BinGrid grid = BinGrid::make(6.0, 6.0, 5.0, 0.5, 1.0, 0.05);
   CoarseGrainOptions options;
