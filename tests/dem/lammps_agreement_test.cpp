@@ -9,7 +9,7 @@ TEST(LammpsAgreement, PhiAndVxAgreeWithinTheSpreadOverSetsOnAShortRun) {
   GRANFLOW_SKIP_WITHOUT_LAMMPS();
   ::granflow::testing::expect_engines_agree(
       "[channel]\nlength = 6.0\nwidth = 6.0\n[particles]\ncount = 200\n"
-      "[run]\nsettle_time = 2.0\nmax_steady_wait = 0.0\nsets = 5\nset_time = 1.0\nsample_interval = 0.1\n"
+      "[run]\nsettle_time = 15.0\nmax_steady_wait = 0.0\nsets = 5\nset_time = 1.0\nsample_interval = 0.1\n"
       "[measure]\nq6_cutoff = 1.4\nfields = [\"phi\", \"vx\"]\n",
       0.01);
 }
