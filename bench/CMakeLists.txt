@@ -17,3 +17,8 @@ add_executable(continuum_bench continuum_bench.cpp)
 target_link_libraries(continuum_bench PRIVATE granflow_continuum granflow_fitting granflow_io)
 target_compile_definitions(continuum_bench PRIVATE GRANFLOW_SOURCE_DATA="${CMAKE_SOURCE_DIR}/data")
 add_dependencies(benchmarks continuum_bench)
+
+add_executable(engines_bench engines_bench.cpp)
+target_link_libraries(engines_bench PRIVATE granflow_dem)
+target_compile_definitions(engines_bench PRIVATE GRANFLOW_SOURCE_DATA="${CMAKE_SOURCE_DIR}/data")
+add_dependencies(benchmarks engines_bench)
