@@ -198,7 +198,9 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
     settle_time += double(settle_loops.steps[k]) * dt * (k + 1 < settle_loops.steps.size() ? SettleOptions{}.dt_factor : 1.0);
 
   // 2. Transient: at least settle_time, then windows until steady or max_steady_wait is spent.
-  SteadyStateDetector detector(options.steady);
+  SteadyStateCriterion criterion = options.steady;
+  criterion.window = scene.run.steady_window;
+  SteadyStateDetector detector(criterion);
   bool steady = false;
   double t = 0.0;
   std::int64_t observed_step = 0;  // a run prints its first step too: the tilt, or the last one's end
@@ -224,7 +226,7 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   };
   const double earliest = scene.run.settle_time, latest = earliest + scene.run.max_steady_wait, half_step = 0.5 * dt;
   if (earliest > half_step) flow(earliest);
-  while (!steady && t < latest - half_step) flow(std::min(options.steady.window, latest - t));
+  while (!steady && t < latest - half_step) flow(std::min(criterion.window, latest - t));
 
   // 3. Measure in runs of at most frames_per_run samples, coarse-graining each run's dumps.
   LammpsDumpMeasurement measurement(scene);

@@ -11,10 +11,11 @@ namespace {
 // A flow that accelerates as v(t) = v∞ (1 − x), x = exp(−t/τ), with 0.2 % noise. The regression
 // slope over [t − W, t] is that of the window centre, so the relative drift of v is (W/τ) x/(1 − x)
 // and that of the kinetic energy ∝ v² twice as large, with x taken at t − W/2. It reaches 2 % at
-// x/(1 − x) = 0.02 (W = 50, τ = 100): t = W/2 + τ ln 51 = 418. The noise moves the slope by
-// ≈ 0.07 % of the mean (σ/√(Σ(t − t̄)²) · W), i.e. the crossing by ≈ 4 time units: ±15 is ~4σ.
+// 2 (W/τ) x/(1 − x) = 0.02 (W = 100, τ = 100): t = W/2 + τ ln 101 = 511.5. The noise moves the
+// slope by ≈ 0.03 % of the mean (σ/√(Σ(t − t̄)²) · W), i.e. the crossing by ≈ 2 time units: ±15 is
+// far outside it. At the crossing v is still (ε/2) τ/W = 1 % short of v∞ (steady_state.hpp).
 TEST(SteadyState, AnAcceleratingFlowBecomesSteadyWhenTheDriftFallsBelowTheThreshold) {
-  SteadyStateCriterion c;  // window 50, 2 %
+  SteadyStateCriterion c;  // window 100, 2 %
   SteadyStateDetector detector(c);
   std::mt19937_64 rng(1);
   std::normal_distribution<double> noise(0.0, 0.002);
@@ -25,26 +26,26 @@ TEST(SteadyState, AnAcceleratingFlowBecomesSteadyWhenTheDriftFallsBelowTheThresh
     detector.add({t, 0.5 * v * v * (1.0 + noise(rng)), v * (1.0 + noise(rng))});
     if (became_steady < 0.0 && detector.steady()) became_steady = t;
   }
-  EXPECT_GT(became_steady, 418.0 - 15.0);
-  EXPECT_LT(became_steady, 418.0 + 15.0);
+  EXPECT_GT(became_steady, 511.5 - 15.0);
+  EXPECT_LT(became_steady, 511.5 + 15.0);
 }
 
 TEST(SteadyState, NoiseAloneIsSteadyAndAStaticBedToo) {
   SteadyStateDetector detector({});
   std::mt19937_64 rng(2);
   std::normal_distribution<double> noise(0.0, 0.05);
-  for (double t = 0.0; t <= 60.0; t += 0.5) detector.add({t, 3.0 * (1.0 + noise(rng)), 2.0 * (1.0 + noise(rng))});
+  for (double t = 0.0; t <= 110.0; t += 0.5) detector.add({t, 3.0 * (1.0 + noise(rng)), 2.0 * (1.0 + noise(rng))});
   EXPECT_TRUE(detector.steady());
   SteadyStateDetector bed({});
-  for (double t = 0.0; t <= 60.0; t += 0.5) bed.add({t, 1e-9 * std::exp(-t), 1e-6 * std::exp(-t)});
+  for (double t = 0.0; t <= 110.0; t += 0.5) bed.add({t, 1e-9 * std::exp(-t), 1e-6 * std::exp(-t)});
   EXPECT_TRUE(bed.steady());
 }
 
 TEST(SteadyState, ShorterThanAWindowIsNeverSteady) {
   SteadyStateDetector detector({});
-  for (double t = 0.0; t < 49.0; t += 0.5) detector.add({t, 1.0, 1.0});
+  for (double t = 0.0; t < 99.0; t += 0.5) detector.add({t, 1.0, 1.0});
   EXPECT_FALSE(detector.steady());
-  detector.add({50.0, 1.0, 1.0});
+  detector.add({100.0, 1.0, 1.0});
   EXPECT_TRUE(detector.steady());
 }
 
