@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps deps-lammps configure build test test-slow bench demo clean
+.PHONY: all deps deps-lammps configure build test test-slow bench demo rheology clean
 
 all: build
 
@@ -33,6 +33,12 @@ bench: build
 
 demo: build
 	$(BUILD)/cli/granflow demo
+
+# The shipped fitted rheology, refitted from the shipped training profiles (data/rheology/README.md).
+TRAINING = $(sort $(wildcard data/profiles/paper_*.h5 data/profiles/height_*.h5 data/profiles/incline_*.h5))
+rheology: build
+	$(BUILD)/cli/granflow fit $(TRAINING) -o data/rheology/fitted.json
+	$(BUILD)/cli/granflow fit $(TRAINING) --measure continuum -o data/rheology/fitted_continuum.json
 
 clean:
 	rm -rf $(BUILD)

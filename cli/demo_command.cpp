@@ -1,5 +1,5 @@
 // granflow demo: the whole pipeline on the shipped data, with no arguments.
-//   1. fit the ordered and disordered rheology to every shipped DEM profile (data/profiles), in
+//   1. fit the ordered and disordered rheology to every steady shipped DEM profile (data/profiles), in
 //      both friction measures (fitting/friction_measure.hpp): the paper's invariant μ = |τ|/P and
 //      the continuum closure's; a state with too few bins in the shipped data takes the paper's
 //      Table I values, and the table says so;
@@ -80,6 +80,7 @@ MeasureFit fit_measure(fitting::FrictionMeasure measure, const std::vector<io::P
                        const std::vector<fs::path>& paths, const fitting::Rheology& paper) {
   fitting::FitData bins;
   for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (runs[r].measurement_notes.at("steady_state") != "reached") continue;  // transients are not rheology
     fitting::FitData more = fitting::profile_bins(runs[r], paths[r].string(), measure);
     bins.insert(bins.end(), more.begin(), more.end());
   }

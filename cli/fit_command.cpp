@@ -1,9 +1,12 @@
 // granflow fit PROFILES.h5|DATA.csv... -o RHEOLOGY.json: select the ordered and disordered bins,
 // fit μ(I) and φ(I) to each with Ceres, print the paper's Table I layout with standard errors,
 // write the rheology file; --check compares the fitted q6-weighted model with every flowing bin.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "granflow/fitting/bin_selection.hpp"
@@ -28,6 +31,7 @@ struct FitCommandOptions {
   double mu_std_floor = 1e-3, phi_std_floor = 1e-3;
   std::string covariance = "scaled";
   std::string measure = "invariant";
+  std::string fallback;  // rheology file for a state with too few bins
   bool check = false;
   double check_tolerance = 0.1;
   std::size_t worst = 5;
@@ -131,8 +135,31 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   BinSelection selection = select_bins(bins, options.rules);
   print_selection(selection, options.rules, options.inputs.size());
 
-  std::vector<StateFit> fits = fit_rheology(
-      {{"disordered", std::move(selection.disordered)}, {"ordered", std::move(selection.ordered)}}, fit_options);
+  // A state with too few bins to fit takes --fallback's parameters (said here and in the file:
+  // no standard errors, n_points 0), if given.
+  std::vector<FitGroup> groups = {{"disordered", std::move(selection.disordered)}, {"ordered", std::move(selection.ordered)}};
+  std::optional<RheologyFile> fallback;
+  if (!options.fallback.empty()) fallback = read_rheology_file(options.fallback);
+  std::vector<FitGroup> to_fit;
+  for (const FitGroup& g : groups)
+    if (!fallback || g.bins.size() >= fit_options.min_points) to_fit.push_back(g);
+  std::vector<StateFit> fitted = to_fit.empty() ? std::vector<StateFit>{} : fit_rheology(to_fit, fit_options);
+  std::vector<StateFit> fits;
+  for (const FitGroup& g : groups) {
+    auto it = std::find_if(fitted.begin(), fitted.end(), [&](const StateFit& f) { return f.name == g.name; });
+    if (it != fitted.end()) {
+      fits.push_back(*it);
+      continue;
+    }
+    StateFit from_file;
+    from_file.name = g.name;
+    from_file.parameters = g.name == "disordered" ? fallback->rheology.disordered : fallback->rheology.ordered;
+    from_file.standard_error.fill(std::numeric_limits<double>::quiet_NaN());
+    from_file.correlation.setConstant(std::numeric_limits<double>::quiet_NaN());
+    std::printf("%s: %zu bins, fewer than a fit needs (%zu): parameters from %s\n", g.name.c_str(), g.bins.size(),
+                fit_options.min_points, options.fallback.c_str());
+    fits.push_back(from_file);
+  }
   RheologyFile file = make_rheology_file(fits[0], fits[1]);
   file.measure = measure;
   if (!(file.rheology.ordered.q6 > file.rheology.disordered.q6))
@@ -175,6 +202,8 @@ void add_fit_command(CLI::App& app, const Invocation& invocation) {
                   "Friction measure: invariant (mu = |tau|/P, the paper's) or continuum (the continuum closure's "
                   "|(sxy, sxz)|/P_hydrostatic and its I; use it for predictions)")
       ->capture_default_str();
+  fit->add_option("--fallback", o->fallback,
+                  "Rheology file (JSON) whose parameters a state with too few bins takes, e.g. the paper's Table I");
   fit->add_flag("--check", o->check, "Compare the fitted q6-weighted model with every flowing bin");
   fit->add_option("--check-tolerance", o->check_tolerance, "Relative tolerance of the model check")->capture_default_str();
   fit->add_option("--worst", o->worst, "Number of worst bins the model check lists")->capture_default_str();

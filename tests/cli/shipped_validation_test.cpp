@@ -1,0 +1,83 @@
+// The validation thresholds on the shipped paper-scale DEM profiles, each predicted with
+// its own scene and q6 map and the shipped continuum-measure fit (data/rheology/fitted_continuum.json,
+// made by `make rheology` from the shipped training profiles): relative L2 error of vx over the
+// cross-section at most 10 % for the disordered case (μpw = 1e-4) and 20 % for μpw = 0.15, and the
+// flow rate within 10 % for both. And the shipped fits are what `make rheology` gives today.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../io/test_files.hpp"
+#include "run_granflow.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::granflow::testing::run_granflow;
+
+const std::string kData = GRANFLOW_SOURCE_DATA;
+
+struct Case {
+  const char* profile;
+  double max_vx_error;
+};
+
+class ShippedValidation : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ShippedValidation, MeetsTheThresholds) {
+  const std::string profile = kData + "/profiles/" + GetParam().profile;
+  const auto r = run_granflow("validate " + profile + " --rheology " + kData + "/rheology/fitted_continuum.json --json", false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_LE(j["vx_rel_l2"].get<double>(), GetParam().max_vx_error);
+  EXPECT_LE(std::abs(j["flow_rate_rel_error"].get<double>()), 0.10);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperEndCases, ShippedValidation,
+                         ::testing::Values(Case{"paper_b28_n4500_l10_mupw0.0001.h5", 0.10},
+                                           Case{"paper_b28_n4500_l10_mupw0.15.h5", 0.20}),
+                         [](const auto& param_info) {
+                           return param_info.param.max_vx_error < 0.15 ? std::string("Disordered")
+                                                                       : std::string("HighWallFriction");
+                         });
+
+// The training set of `make rheology`: the steady paper-scale runs and their N and β variations.
+std::string training_profiles() {
+  std::vector<std::string> paths;
+  for (const auto& e : fs::directory_iterator(kData + "/profiles")) {
+    const std::string name = e.path().filename().string();
+    for (const char* prefix : {"paper_", "height_", "incline_"})
+      if (name.rfind(prefix, 0) == 0 && e.path().extension() == ".h5") paths.push_back(e.path().string());
+  }
+  std::sort(paths.begin(), paths.end());
+  std::string joined;
+  for (const auto& p : paths) joined += " " + p;
+  return joined;
+}
+
+// Refitting the shipped training data reproduces the shipped files (their parameters to 1e-6).
+class ShippedFit : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ShippedFit, IsReproducible) {
+  granflow::testing::ScratchFolder dir;
+  const std::string measure = GetParam();
+  const std::string shipped = kData + "/rheology/" + (measure == "invariant" ? "fitted.json" : "fitted_continuum.json");
+  const auto r = run_granflow("fit" + training_profiles() + " --measure " + measure + " -o " + dir.file("r.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream a(shipped), b(dir.file("r.json"));
+  const nlohmann::json expected = nlohmann::json::parse(a), refitted = nlohmann::json::parse(b);
+  EXPECT_EQ(refitted["friction_measure"], measure);
+  for (const char* state : {"disordered", "ordered"})
+    for (const char* p : {"mu_s", "mu_m", "I0", "phi_max", "a", "b", "q6"}) {
+      const double e = expected[state][p].get<double>(), f = refitted[state][p].get<double>();
+      EXPECT_NEAR(f, e, 1e-6 * std::abs(e)) << state << "." << p;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothMeasures, ShippedFit, ::testing::Values("invariant", "continuum"));
+
+}  // namespace
