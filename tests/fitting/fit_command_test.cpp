@@ -139,6 +139,40 @@ TEST(FitCommand, BadInputsAreOneLineErrors) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("r.json")));
 }
 
+TEST(FitCommand, FallbackFillsAStateWithoutBinsAndTheMeasureIsRecorded) {
+  // Only the disordered bins (q6 < 0.2) are kept: the ordered state takes Table I's parameters.
+  granflow::testing::ScratchFolder dir;
+  io::Profiles p = testing::synthetic_profiles();
+  p.mean["q6"] = p.mean["q6"].cwiseMin(0.1);
+  io::write_profiles(dir.file("p.h5"), p);
+  const std::string table1 = GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json";
+  Result without = run("fit " + dir.file("p.h5") + " -o " + dir.file("r.json"));
+  EXPECT_EQ(without.exit_code, 1);
+  EXPECT_THAT(without.output, HasSubstr("ordered: 0 bins selected, a fit needs at least 4"));
+  Result r = run("fit " + dir.file("p.h5") + " --fallback " + table1 + " -o " + dir.file("r.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("ordered: 0 bins, fewer than a fit needs (4): parameters from " + table1));
+  RheologyFile f = read_rheology_file(dir.file("r.json"));
+  const RheologyFile paper = read_rheology_file(table1);
+  for (Parameter q : kParameters) EXPECT_EQ(value_of(f.rheology.ordered, q), value_of(paper.rheology.ordered, q));
+  EXPECT_TRUE(f.ordered_fit.standard_error.empty());
+  EXPECT_EQ(f.measure, FrictionMeasure::invariant);
+}
+
+TEST(FitCommand, ContinuumMeasureNeedsTheStresses) {
+  granflow::testing::ScratchFolder dir;
+  io::Profiles p = testing::synthetic_profiles();
+  p.mean.erase("stress_xz"), p.std.erase("stress_xz");
+  io::write_profiles(dir.file("p.h5"), p);
+  Result r = run("fit " + dir.file("p.h5") + " --measure continuum -o " + dir.file("r.json"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("the continuum friction measure needs phi, vx, shear_rate, stress_xy and stress_xz"));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("r.json")));
+  Result bad = run("fit " + dir.file("p.h5") + " --measure deviatoric -o " + dir.file("r.json"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("unknown friction measure 'deviatoric' (choose invariant or continuum)"));
+}
+
 TEST(FitCommand, HelpListsTheFlags) {
   Result r = run("fit --help");
   EXPECT_EQ(r.exit_code, 0);
