@@ -18,6 +18,7 @@
 #include "granflow/fitting/profile_data.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/fitting/rheology_fit.hpp"
+#include "granflow/fitting/wall_friction.hpp"
 #include "granflow/io/error.hpp"
 #include "granflow/io/profiles_file.hpp"
 #include "validation_run.hpp"
@@ -52,43 +53,51 @@ struct StateResult {
 // A state is fitted only with enough bins to determine its six parameters from more than noise.
 constexpr std::size_t kDemoMinBins = 20;
 
-StateResult fit_state(const std::string& name, const fitting::FitData& bins, const fitting::RheologyParameters& paper) {
-  StateResult r;
+
+StateResult from_fit(const fitting::StateFit& fit) {
+  return {fit.parameters, fit.standard_error, fit.n_points, true};
+}
+
+StateResult from_paper(const fitting::RheologyParameters& paper, std::size_t n_points) {
+  StateResult r{paper, {}, n_points, false};
   r.standard_error.fill(NAN);
-  fitting::FitOptions options;
-  r.n_points = bins.size();
-  if (bins.size() < kDemoMinBins) {
-    r.parameters = paper;
-    return r;
-  }
-  fitting::StateFit fit = fitting::fit_rheology({{name, bins}}, options).front();
-  r.parameters = fit.parameters;
-  r.standard_error = fit.standard_error;
-  r.fitted = true;
   return r;
 }
 
-// Both states fitted in one friction measure.
+// Both states fitted in one friction measure, sharing I0 and b as `make rheology` does (Table I
+// has them equal; the ordered bins alone do not determine them); a state with too few bins takes
+// the paper's values. With the continuum measure, the walls' effective friction comes along.
 struct MeasureFit {
   fitting::FrictionMeasure measure;
   fitting::BinSelection selection;
   StateResult dis, ord;
-  fitting::Rheology rheology;
+  fitting::RheologyFile rheology;
 };
 
 MeasureFit fit_measure(fitting::FrictionMeasure measure, const std::vector<io::Profiles>& runs,
                        const std::vector<fs::path>& paths, const fitting::Rheology& paper) {
   fitting::FitData bins;
+  fitting::WallBins wall;
   for (std::size_t r = 0; r < runs.size(); ++r) {
     if (runs[r].measurement_notes.at("steady_state") != "reached") continue;  // transients are not rheology
     fitting::FitData more = fitting::profile_bins(runs[r], paths[r].string(), measure);
     bins.insert(bins.end(), more.begin(), more.end());
+    if (measure == fitting::FrictionMeasure::continuum) wall.add(runs[r], paths[r].string());
   }
   MeasureFit f{measure, fitting::select_bins(bins, fitting::SelectionRules{}), {}, {}, {}};
-  f.dis = fit_state("disordered", f.selection.disordered, paper.disordered);
-  f.ord = fit_state("ordered", f.selection.ordered, paper.ordered);
-  f.rheology = {f.dis.parameters, f.ord.parameters};
-  if (!(f.rheology.ordered.q6 > f.rheology.disordered.q6)) f.rheology.ordered.q6 = paper.ordered.q6;
+  const bool fit_dis = f.selection.disordered.size() >= kDemoMinBins, fit_ord = f.selection.ordered.size() >= kDemoMinBins;
+  std::vector<fitting::FitGroup> groups;
+  if (fit_dis) groups.push_back({"disordered", f.selection.disordered});
+  if (fit_ord) groups.push_back({"ordered", f.selection.ordered});
+  fitting::FitOptions options;
+  if (groups.size() == 2) options.shared = {fitting::Parameter::I0, fitting::Parameter::b};
+  std::vector<fitting::StateFit> fits = groups.empty() ? std::vector<fitting::StateFit>{} : fitting::fit_rheology(groups, options);
+  f.dis = fit_dis ? from_fit(fits.front()) : from_paper(paper.disordered, f.selection.disordered.size());
+  f.ord = fit_ord ? from_fit(fits.back()) : from_paper(paper.ordered, f.selection.ordered.size());
+  f.rheology.rheology = {f.dis.parameters, f.ord.parameters};
+  f.rheology.measure = measure;
+  if (!(f.rheology.rheology.ordered.q6 > f.rheology.rheology.disordered.q6)) f.rheology.rheology.ordered.q6 = paper.ordered.q6;
+  if (!wall.wall_stress.empty()) f.rheology.wall_friction_ratio = fitting::wall_friction_ratio(wall);
   return f;
 }
 
@@ -149,9 +158,13 @@ void run_demo() {
   print_comparison("rheology, continuum measure mu = |(sxy, sxz)|/P_hydrostatic (what the continuum closure "
                    "relates; used for the predictions)",
                    continuum.dis, continuum.ord, paper.rheology);
+  if (continuum.rheology.wall_friction_ratio)
+    std::printf("wall friction, continuum measure: mu_w = %.3f ± %.3f times mu_pw (%zu sliding wall bins)\n",
+                continuum.rheology.wall_friction_ratio->value, continuum.rheology.wall_friction_ratio->standard_error,
+                continuum.rheology.wall_friction_ratio->n_bins);
 
   // 3. Predict each profile's scene and compare.
-  auto validate_all = [&](const char* title, const fitting::Rheology& rheology) {
+  auto validate_all = [&](const char* title, const fitting::RheologyFile& rheology) {
     std::printf("\n%s\n", title);
     std::vector<std::pair<std::string, ValidationRun>> v;
     for (std::size_t r = 0; r < runs.size(); ++r) v.emplace_back(paths[r].stem().string(), validate_profiles(runs[r], rheology));
@@ -163,7 +176,7 @@ void run_demo() {
                    continuum.rheology);
   validate_all("the same with the invariant-measure fit (the paper's mu, used as if it were the closure's)",
                invariant.rheology);
-  validate_all("the same with the paper's Table I rheology", paper.rheology);
+  validate_all("the same with the paper's Table I rheology (mu_w = mu_pw)", paper);
 
   // 4. Figures.
   std::vector<ProfileRun> series;
@@ -172,8 +185,8 @@ void run_demo() {
   std::vector<RheologyPoint> points;
   for (const fitting::FitBin& b : selection.flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
   std::vector<std::string> figures = {centreline_profiles_figure(series, out.string()),
-                                      rheology_figure(points, invariant.rheology, rules.disordered_q6_max, rules.ordered_q6_min, out.string()),
-                                      parity_figure(points, invariant.rheology, rules.disordered_q6_max, rules.ordered_q6_min, out.string())};
+                                      rheology_figure(points, invariant.rheology.rheology, rules.disordered_q6_max, rules.ordered_q6_min, out.string()),
+                                      parity_figure(points, invariant.rheology.rheology, rules.disordered_q6_max, rules.ordered_q6_min, out.string())};
   for (std::size_t r = 0; r < runs.size(); ++r)
     figures.push_back(cross_section_figure(series[r], out.string(), "cross_section_" + paths[r].stem().string()));
   std::printf("\nfigures (PNG, with their gnuplot scripts) in %s:\n", out.c_str());

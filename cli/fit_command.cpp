@@ -14,7 +14,9 @@
 #include "granflow/fitting/model_check.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/fitting/rheology_fit.hpp"
+#include "granflow/fitting/wall_friction.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/profiles_file.hpp"
 
 namespace granflow::cli {
 namespace {
@@ -128,7 +130,10 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   const FrictionMeasure measure = parse_friction_measure(options.measure);
 
   FitData bins;
+  WallBins wall;
   for (const std::string& input : options.inputs) {
+    // The continuum measure comes with the continuum's wall friction, from the same profiles.
+    if (measure == FrictionMeasure::continuum && !is_csv_path(input)) wall.add(io::read_profiles(input), input);
     FitData more = read_fit_data(input, measure);
     bins.insert(bins.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
   }
@@ -162,6 +167,11 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   }
   RheologyFile file = make_rheology_file(fits[0], fits[1]);
   file.measure = measure;
+  if (!wall.wall_stress.empty()) {
+    file.wall_friction_ratio = wall_friction_ratio(wall);
+    std::printf("wall friction (continuum measure): mu_w = %.3f ± %.3f times mu_pw, from %zu sliding wall bins\n",
+                file.wall_friction_ratio->value, file.wall_friction_ratio->standard_error, file.wall_friction_ratio->n_bins);
+  }
   if (!(file.rheology.ordered.q6 > file.rheology.disordered.q6))
     throw Error("fit: the ordered bins' mean q6 does not exceed the disordered bins' (check the thresholds)");
   print_table(fits);

@@ -59,6 +59,8 @@ void run_predict(const PredictOptions& options, const Invocation& invocation) {
   io::Scene scene = io::read_scene_file(options.scene_path);
   fitting::RheologyFile rheology = fitting::read_rheology_file(options.rheology_path);
   continuum::Q6Source q6 = q6_source(options.q6, rheology.rheology);
+  // The wall friction of the continuum's Coulomb law: the rheology file's effective one.
+  scene.channel.wall_friction = fitting::continuum_wall_friction(rheology, scene.channel.wall_friction);
   continuum::Prediction p = continuum::predict(scene, rheology.rheology, q6);
   if (p.outcome == continuum::Outcome::local_model_breakdown && scene.continuum.breakdown != "extend")
     throw Error(p.breakdown.text + "; set [continuum] breakdown = \"extend\" for the well-posed extension; " +

@@ -8,6 +8,7 @@ add_library(granflow_fitting
   src/model_check.cpp
   src/profile_data.cpp
   src/rheology_file.cpp
-  src/rheology_fit.cpp)
+  src/rheology_fit.cpp
+  src/wall_friction.cpp)
 target_include_directories(granflow_fitting PUBLIC include)
 target_link_libraries(granflow_fitting PUBLIC granflow_io Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json Ceres::ceres)

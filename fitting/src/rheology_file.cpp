@@ -119,7 +119,21 @@ RheologyFile parse_rheology(const std::string& json_text, const std::string& sou
   } catch (const Error& e) {
     throw Error(source + ": friction_measure: " + e.what());
   }
+  if (root.contains("wall_friction_ratio")) {
+    const json& w = root["wall_friction_ratio"];
+    if (!w.is_object() || !w.contains("value") || !w["value"].is_number() || !(w["value"].get<double>() > 0.0))
+      throw Error(source + ": wall_friction_ratio.value must be a positive number");
+    WallFrictionRatio r;
+    r.value = w["value"].get<double>();
+    r.standard_error = w.contains("stderr") && w["stderr"].is_number() ? w["stderr"].get<double>() : NAN;
+    r.n_bins = w.contains("n_points") ? w["n_points"].get<std::size_t>() : 0;
+    file.wall_friction_ratio = r;
+  }
   return file;
+}
+
+double continuum_wall_friction(const RheologyFile& file, double mu_pw) {
+  return file.wall_friction_ratio ? file.wall_friction_ratio->value * mu_pw : mu_pw;
 }
 
 RheologyFile read_rheology_file(const std::string& path) {
@@ -136,6 +150,11 @@ std::string rheology_to_json(const RheologyFile& file) {
   root["ordered"] = write_state(file.rheology.ordered, file.ordered_fit);
   root["interpolation"] = "linear_q6";
   root["friction_measure"] = friction_measure_name(file.measure);
+  if (file.wall_friction_ratio) {
+    const WallFrictionRatio& w = *file.wall_friction_ratio;
+    root["wall_friction_ratio"] = {{"value", w.value}, {"n_points", w.n_bins}};
+    root["wall_friction_ratio"]["stderr"] = std::isfinite(w.standard_error) ? json(w.standard_error) : json(nullptr);
+  }
   return root.dump(2) + "\n";
 }
 

@@ -35,5 +35,6 @@ using FitData = std::vector<FitBin>;
 // Reads one input: a CSV file (name ending in .csv, any case) or a profiles HDF5 file. The
 // friction measure (friction_measure.hpp) applies to profiles; a CSV's columns are taken as given.
 FitData read_fit_data(const std::string& path, FrictionMeasure measure = FrictionMeasure::invariant);
+bool is_csv_path(const std::string& path);  // ends in .csv, any case
 
 }  // namespace granflow::fitting

@@ -6,7 +6,9 @@
 // optional: rms_mu, rms_phi (absolute RMS residuals; rms is that of the whitened residuals),
 // correlation {parameters: [names], matrix: [[...]]} (null where unavailable), at_bound and
 // shared (parameter names). "friction_measure": "invariant" (default, the paper's μ = |τ|/P) or
-// "continuum" (friction_measure.hpp) says which μ and I the parameters describe.
+// "continuum" (friction_measure.hpp) says which μ and I the parameters describe. Optional
+// "wall_friction_ratio": {value, stderr, n_points}: the continuum's wall friction is value · μpw
+// (wall_friction.hpp); without it, μpw.
 #include <vector>
 #include <map>
 #include <optional>
@@ -14,6 +16,7 @@
 
 #include "granflow/fitting/friction_measure.hpp"
 #include "granflow/fitting/rheology.hpp"
+#include "granflow/fitting/wall_friction.hpp"
 
 namespace granflow::fitting {
 
@@ -31,8 +34,12 @@ struct RheologyFile {
   Rheology rheology;
   StateFitSummary disordered_fit, ordered_fit;
   FrictionMeasure measure = FrictionMeasure::invariant;
+  std::optional<WallFrictionRatio> wall_friction_ratio;
   std::string source;  // path it was read from, for messages
 };
+
+// The wall friction the continuum uses for a channel whose particle–wall coefficient is mu_pw.
+double continuum_wall_friction(const RheologyFile& file, double mu_pw);
 
 RheologyFile read_rheology_file(const std::string& path);
 RheologyFile parse_rheology(const std::string& json_text, const std::string& source);

@@ -1,0 +1,57 @@
+#include "granflow/fitting/wall_friction.hpp"
+
+#include <cmath>
+
+#include "granflow/fitting/profile_data.hpp"
+#include "granflow/io/error.hpp"
+
+namespace granflow::fitting {
+namespace {
+constexpr double kMinWallFriction = 0.01, kMaterial = 0.3, kSlidingFraction = 0.05, kEdgeExclusion = 1.0;
+}
+
+void WallBins::add(const io::Profiles& p, const std::string& source) {
+  const double mu_pw = p.scene.channel.wall_friction;
+  const Eigen::Index ny = Eigen::Index(p.ny()), nz = Eigen::Index(p.nz());
+  if (mu_pw < kMinWallFriction || nz < 2) return;
+  for (const char* name : {"phi", "vx", "stress_xz"})
+    if (!p.mean.count(name)) throw Error(source + ": has no /mean/" + std::string(name) + "; the wall friction needs phi, vx and stress_xz");
+  const io::SectionMap& phi = p.mean.at("phi");
+  const io::SectionMap& vx = p.mean.at("vx");
+  const io::SectionMap& sxz = p.mean.at("stress_xz");
+  const double dy = ny > 1 ? p.y[1] - p.y[0] : p.scene.measure.bin_dy;
+  const double weight = io::kParticleDensity * std::cos(io::inclination_rad(p.scene.channel));
+  const double v_max = vx.unaryExpr([](double v) { return std::isfinite(v) ? v : 0.0; }).maxCoeff();
+  for (auto [wall, next] : {std::pair<Eigen::Index, Eigen::Index>{0, 1}, {nz - 1, nz - 2}}) {
+    const double H = free_surface_height(p.y, phi.col(wall), dy);
+    double above = 0.0;  // Σ φ Δy above row i
+    for (Eigen::Index i = ny - 1; i >= 0; --i) {
+      const double f = std::isfinite(phi(i, wall)) ? phi(i, wall) : 0.0;
+      const double P = weight * (0.5 * f * dy + above);  // P_h as in friction_measure.hpp
+      above += f * dy;
+      if (!(f >= kMaterial) || !(vx(i, wall) >= kSlidingFraction * v_max)) continue;
+      if (p.y[i] < kEdgeExclusion || H - p.y[i] < kEdgeExclusion) continue;
+      if (!std::isfinite(sxz(i, wall)) || !std::isfinite(sxz(i, next))) continue;
+      wall_stress.push_back(std::abs(1.5 * sxz(i, wall) - 0.5 * sxz(i, next)));
+      coulomb_stress.push_back(mu_pw * P);
+    }
+  }
+}
+
+WallFrictionRatio wall_friction_ratio(const WallBins& bins) {
+  WallFrictionRatio r;
+  r.n_bins = bins.wall_stress.size();
+  if (r.n_bins == 0) return r;
+  double tau = 0.0, coulomb = 0.0, sum = 0.0, sum2 = 0.0;
+  for (std::size_t b = 0; b < r.n_bins; ++b) {
+    tau += bins.wall_stress[b], coulomb += bins.coulomb_stress[b];
+    const double ratio = bins.wall_stress[b] / bins.coulomb_stress[b];
+    sum += ratio, sum2 += ratio * ratio;
+  }
+  r.value = tau / coulomb;
+  const double n = double(r.n_bins);
+  r.standard_error = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1.0)) / n) : NAN;
+  return r;
+}
+
+}  // namespace granflow::fitting
