@@ -63,25 +63,26 @@ dem::ProgressCallback terminal_progress() {
   };
 }
 
-<<<<<<< HEAD
 // "flow rate over the sets +1.2%, trend none" (profile_run.hpp: the sets' trend test).
 std::string set_trend_text(const io::Profiles& p) {
   if (!p.measurement_notes.count("set_trend")) return "no set trend (vx or phi not measured)";
   char text[64];
   std::snprintf(text, sizeof text, "flow rate over the sets %+.1f%%", 100.0 * p.measurement.at("set_flow_rate_change"));
   return text + (", trend " + p.measurement_notes.at("set_trend"));
-=======
+}
+
 void print_summary(const io::Scene& scene, const io::Profiles& profiles, const std::string& output_path,
                    const std::string& unit) {
   const bool steady = profiles.measurement_notes.at("steady_state") == "reached";
   std::printf("granflow dem: wrote %s: %lld particles (base cut from a bed of packing fraction %.3f), %zu x %zu "
-              "bins, %lld sets of %g; steady state %s; %.3g particle-steps/s on %d %s%s, wall time %s\n",
+              "bins, %lld sets of %g; steady state %s; %s; %.3g particle-steps/s on %d %s%s, wall time %s\n",
               output_path.c_str(), static_cast<long long>(scene.particles.count),
               profiles.measurement.at("base_bed_packing_fraction"), profiles.ny(), profiles.nz(),
               static_cast<long long>(scene.run.sets), scene.run.set_time,
               steady ? ("reached " + std::to_string(profiles.measurement.at("steady_state_time")) + " after the tilt").c_str()
                      : "NOT reached (averages of a transient)",
-              profiles.provenance.particle_steps_per_second, profiles.provenance.threads, unit.c_str(),
+              set_trend_text(profiles).c_str(), profiles.provenance.particle_steps_per_second,
+              profiles.provenance.threads, unit.c_str(),
               profiles.provenance.threads == 1 ? "" : "s", duration_text(profiles.provenance.wall_time_seconds).c_str());
 }
 
@@ -112,7 +113,6 @@ void run_lammps(const io::Scene& scene, const DemOptions& options, const Invocat
   if (run.progress) std::fprintf(stderr, "\n");
   io::write_profiles(options.output_path, profiles);
   print_summary(scene, profiles, options.output_path, "LAMMPS rank");
->>>>>>> lammps
 }
 
 void run_dem(const DemOptions& options, const Invocation& invocation) {
@@ -153,21 +153,7 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
   io::Profiles profiles = dem::run_profiles(scene, run);
   if (run.progress) std::fprintf(stderr, "\n");
   io::write_profiles(options.output_path, profiles);
-<<<<<<< HEAD
-  const bool steady = profiles.measurement_notes.at("steady_state") == "reached";
-  std::printf("granflow dem: wrote %s: %lld particles (base cut from a bed of packing fraction %.3f), %zu x %zu "
-              "bins, %lld sets of %g; steady state %s; %s; %.3g particle-steps/s on %d thread%s, wall time %s\n",
-              options.output_path.c_str(), static_cast<long long>(scene.particles.count),
-              profiles.measurement.at("base_bed_packing_fraction"), profiles.ny(), profiles.nz(),
-              static_cast<long long>(scene.run.sets), scene.run.set_time,
-              steady ? ("reached " + std::to_string(profiles.measurement.at("steady_state_time")) + " after the tilt").c_str()
-                     : "NOT reached (averages of a transient)",
-              set_trend_text(profiles).c_str(),
-              profiles.provenance.particle_steps_per_second, profiles.provenance.threads,
-              profiles.provenance.threads == 1 ? "" : "s", duration_text(profiles.provenance.wall_time_seconds).c_str());
-=======
   print_summary(scene, profiles, options.output_path, "thread");
->>>>>>> lammps
 }
 
 }  // namespace
