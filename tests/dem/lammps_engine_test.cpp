@@ -15,8 +15,10 @@
 #include "../cli/run_granflow.hpp"
 #include "../io/test_files.hpp"
 #include "granflow/dem/coarse_grain.hpp"
+#include "granflow/dem/contacts.hpp"
 #include "granflow/dem/lammps_deck.hpp"
 #include "granflow/dem/lammps_dump.hpp"
+#include "granflow/dem/settling.hpp"
 #include "granflow/dem/simulation_frame.hpp"
 #include "granflow/io/profiles_file.hpp"
 #include "lammps_installed.hpp"
@@ -104,6 +106,79 @@ TEST(LammpsEngine, DumpOfAKnownConfigurationCoarseGrainsToTheNativeFieldsToRound
       EXPECT_NEAR(x.data()[i], y.data()[i], 1e-11 * scale) << name << " bin " << i;
     }
   }
+}
+
+// The contact-law mapping of the deck, step by step: from one settled, tilted state (contact
+// histories zero in both engines; monodisperse, so every m_eff is nominal and the LAMMPS rates
+// reproduce the native dashpots exactly) LAMMPS and the native engine follow one trajectory for
+// 1000 steps. Measured: positions within 7.2e-7, velocities within 1.4e-4 (the dashpot time
+// level, dem/README.md, and LAMMPS's setup step, which gives a contact that slides with no stored
+// shear no tangential force; the step-0 forces agree to 1e-10 otherwise). Chaos is no excuse over
+// 0.1 time units (it grows a perturbation ×6 there, ×1e8 over 1). A base damped √2 too strongly
+// (a frozen base: LAMMPS's m_eff = m_i) gives 6.6e-6 and 6.6e-4, 3× and 2× the bounds; an O(1)
+// force error far more.
+TEST(LammpsEngine, FromOneStateBothEnginesFollowOneTrajectoryForAThousandSteps) {
+  GRANFLOW_SKIP_WITHOUT_LAMMPS();
+  ::granflow::testing::ScratchFolder folder;
+  const io::Scene scene = io::parse_scene(
+      "[channel]\nlength = 6.0\nwidth = 6.0\n[particles]\ncount = 200\npolydispersity = 0.0\n[run]\nsample_interval = 0.1\n",
+      "trajectory.toml");
+  Simulation settled = Simulation::channel(scene, 1);
+  settle_untilted(settled, SettleOptions{});
+  Model model = model_from_scene(scene);
+  model.gravity = gravity_at_inclination(io::inclination_rad(scene.channel));
+  ParticleState p = settled.particles();
+  for (double& x : p.x) x -= model.length * std::floor(x / model.length);
+  std::fill(p.wall_lo_shear.begin(), p.wall_lo_shear.end(), 0.0);
+  std::fill(p.wall_hi_shear.begin(), p.wall_hi_shear.end(), 0.0);
+  NeighbourList list;  // new: every pair and base history zero, as in the data file
+  list.build(p, settled.base(), model.length, model.width, model.skin, 1);
+  Simulation sim(model, std::move(p), settled.base(), std::move(list), 0.0, 0, settled.rng_state(), 1);
+  // The first half kick uses the force of the current state (LAMMPS computes it in its setup).
+  ParticleState& s = sim.mutable_particles();
+  std::vector<double> f(6 * s.size(), 0.0);
+  for_each_contact(sim, [&](const Contact& c) {
+    const double r = std::sqrt(c.branch[0] * c.branch[0] + c.branch[1] * c.branch[1] + c.branch[2] * c.branch[2]);
+    const double nx = -c.branch[0] / r, ny = -c.branch[1] / r, nz = -c.branch[2] / r;
+    const double tx = ny * c.force[2] - nz * c.force[1], ty = nz * c.force[0] - nx * c.force[2],
+                 tz = nx * c.force[1] - ny * c.force[0];  // n × F: the torque on i is −r_i n × F
+    const auto add = [&](std::size_t i, double sign) {
+      for (int a = 0; a < 3; ++a) f[6 * i + a] += sign * c.force[a];
+      f[6 * i + 3] -= s.radius[i] * tx, f[6 * i + 4] -= s.radius[i] * ty, f[6 * i + 5] -= s.radius[i] * tz;
+    };
+    add(static_cast<std::size_t>(c.i), 1.0);
+    if (c.kind == PartnerKind::particle) add(static_cast<std::size_t>(c.j), -1.0);
+  });
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.fx[i] = f[6 * i] + s.mass[i] * model.gravity[0];
+    s.fy[i] = f[6 * i + 1] + s.mass[i] * model.gravity[1];
+    s.fz[i] = f[6 * i + 2] + s.mass[i] * model.gravity[2];
+    s.tx[i] = f[6 * i + 3], s.ty[i] = f[6 * i + 4], s.tz[i] = f[6 * i + 5];
+  }
+  write_lammps_data(folder.file("state.data"), sim);
+  std::ofstream(folder.file("in.granflow")) << lammps_deck(scene, LammpsSchedule{});
+  std::filesystem::create_directories(folder.file("dumps"));
+  ASSERT_EQ(::granflow::testing::run_deck(folder.file(""),
+                                          "-var stage measure -var read_data 1 -var state state.data -var steps 1000 -var out end.restart"),
+            0);
+  sim.step(1000);
+  const auto frames = index_lammps_dump(folder.file("dumps/particles.000000001000.dump"));
+  const MeasurementFrame lammps = read_lammps_frame(scene, frames.at(0), nullptr);
+  const ParticleState& q = sim.particles();
+  ASSERT_EQ(lammps.size(), q.size());
+  double dx = 0.0, dv = 0.0, v = 0.0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const std::size_t k = static_cast<std::size_t>(q.id[i]);  // the LAMMPS frame is in id order
+    const Vec3 &b = lammps.position[k], &w = lammps.velocity[k];
+    const double ex = q.x[i] - b.x - model.length * std::round((q.x[i] - b.x) / model.length);
+    dx = std::max({dx, std::abs(ex), std::abs(q.y[i] - b.y), std::abs(q.z[i] - b.z)});
+    dv = std::max({dv, std::abs(q.vx[i] - w.x), std::abs(q.vy[i] - w.y), std::abs(q.vz[i] - w.z)});
+    v = std::max({v, std::abs(q.vx[i]), std::abs(q.vy[i]), std::abs(q.vz[i])});
+  }
+  std::printf("after 1000 steps: max |Δx| = %.2e, max |Δv| = %.2e (max |v| = %.2e)\n", dx, dv, v);
+  EXPECT_GT(v, 1e-2);  // the bed has started to move
+  EXPECT_LT(dx, 2e-6);
+  EXPECT_LT(dv, 3e-4);
 }
 
 TEST(LammpsEngine, DemCommandRunsTheStagedScheduleThroughLammps) {

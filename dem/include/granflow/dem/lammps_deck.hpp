@@ -36,7 +36,12 @@
 // other pairs is off by a factor up to (1 ± 3p)^(1/2) (e within ±1 % for p = 0.05); LAMMPS's
 // dashpot uses the mid-step velocity (dem/README.md "Dashpot time level": e = 0.491 against
 // granflow's 0.4975 for e = 0.5); and the sidewall fix is redefined when settling ends (its
-// tangential histories restart from zero; granflow keeps them).
+// tangential histories restart from zero; granflow keeps them); and at the setup of each LAMMPS
+// run (step 0) gran/hooke/history gives a contact that slides with no stored shear (|Δs| = 0, e.g.
+// any contact after read_data) no tangential force at all, for that one force evaluation.
+// Measured from one settled state, all histories zero (tests/dem/lammps_engine_test.cpp): step-0
+// forces equal to 1e-10 except at such contacts; after 1000 steps positions within 7e-7 and
+// velocities within 1.4e-4 (monodisperse). Beyond that the runs part by chaos alone.
 #include <string>
 
 #include "granflow/dem/contact_law.hpp"
