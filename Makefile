@@ -34,11 +34,12 @@ bench: build
 demo: build
 	$(BUILD)/cli/granflow demo
 
-# The shipped fitted rheology, refitted from the shipped training profiles (data/rheology/README.md).
+# The shipped fitted rheology, refitted from the shipped training profiles (data/rheology/README.md):
+# I0 and b shared by both states (Table I has them equal; the ordered bins alone do not fix them).
 TRAINING = $(sort $(wildcard data/profiles/paper_*.h5 data/profiles/height_*.h5 data/profiles/incline_*.h5))
 rheology: build
-	$(BUILD)/cli/granflow fit $(TRAINING) -o data/rheology/fitted.json
-	$(BUILD)/cli/granflow fit $(TRAINING) --measure continuum -o data/rheology/fitted_continuum.json
+	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b -o data/rheology/fitted.json
+	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b --measure continuum -o data/rheology/fitted_continuum.json
 
 clean:
 	rm -rf $(BUILD)

@@ -132,9 +132,9 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   FitData bins;
   WallBins wall;
   for (const std::string& input : options.inputs) {
+    FitData more = read_fit_data(input, measure);
     // The continuum measure comes with the continuum's wall friction, from the same profiles.
     if (measure == FrictionMeasure::continuum && !is_csv_path(input)) wall.add(io::read_profiles(input), input);
-    FitData more = read_fit_data(input, measure);
     bins.insert(bins.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
   }
   BinSelection selection = select_bins(bins, options.rules);

@@ -59,14 +59,16 @@ std::string training_profiles() {
   return joined;
 }
 
-// Refitting the shipped training data reproduces the shipped files (their parameters to 1e-6).
+// Refitting the shipped training data as `make rheology` does reproduces the shipped files (their
+// parameters to 1e-6).
 class ShippedFit : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ShippedFit, IsReproducible) {
   granflow::testing::ScratchFolder dir;
   const std::string measure = GetParam();
   const std::string shipped = kData + "/rheology/" + (measure == "invariant" ? "fitted.json" : "fitted_continuum.json");
-  const auto r = run_granflow("fit" + training_profiles() + " --measure " + measure + " -o " + dir.file("r.json"));
+  const auto r =
+      run_granflow("fit" + training_profiles() + " --share I0,b --measure " + measure + " -o " + dir.file("r.json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream a(shipped), b(dir.file("r.json"));
   const nlohmann::json expected = nlohmann::json::parse(a), refitted = nlohmann::json::parse(b);

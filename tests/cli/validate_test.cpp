@@ -20,7 +20,7 @@ Result run(const std::string& arguments, bool with_stderr = true) {
 
 using ::testing::HasSubstr;
 
-const std::string kProfiles = GRANFLOW_SOURCE_DATA "/profiles/quick_b26_n1500_mupw0.0001.h5";
+const std::string kProfiles = GRANFLOW_SOURCE_DATA "/profiles/transient/quick_b26_n1500_mupw0.0001.h5";
 const std::string kTable1 = GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json";
 
 TEST(Validate, JsonHasTheContractsMeasures) {
@@ -50,7 +50,7 @@ TEST(Validate, MissingProfilesFileIsNamed) {
 
 TEST(Fit, ProfilesWrittenByTheDemMeasurementFitEndToEnd) {
   granflow::testing::ScratchFolder dir;
-  const std::string other = GRANFLOW_SOURCE_DATA "/profiles/quick_b26_n1500_mupw0.1.h5";
+  const std::string other = GRANFLOW_SOURCE_DATA "/profiles/transient/quick_b26_n1500_mupw0.1.h5";
   Result r = run("fit " + kProfiles + " " + other + " -o " + dir.file("r.json") + " --check");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir.file("r.json")));

@@ -5,6 +5,7 @@ granflow_test(bin_selection_test SOURCES bin_selection_test.cpp LIBS granflow_fi
 granflow_test(csv_data_test SOURCES csv_data_test.cpp LIBS granflow_fitting)
 granflow_test(profile_data_test SOURCES profile_data_test.cpp LIBS granflow_fitting)
 granflow_test(friction_measure_test SOURCES friction_measure_test.cpp LIBS granflow_fitting)
+granflow_test(wall_friction_test SOURCES wall_friction_test.cpp LIBS granflow_fitting)
 granflow_test(model_check_test SOURCES model_check_test.cpp LIBS granflow_fitting)
 granflow_test(fit_command_test SOURCES fit_command_test.cpp LIBS granflow_fitting)
 add_dependencies(fit_command_test granflow)
