@@ -3,6 +3,7 @@ add_library(granflow_dem
   src/bumpy_base.cpp
   src/checkpoint.cpp
   src/coarse_grain.cpp
+  src/flow_history.cpp
   src/contacts.cpp
   src/lammps_deck.cpp
   src/lammps_dump.cpp

@@ -372,6 +372,17 @@ SetFields load_set(const io::Hdf5Reader& in, const std::string& group) {
   return set;
 }
 
+double volume_flow_rate(const SetFields& set, const BinGrid& grid) {
+  if (!set.maps.count("vx") || !set.maps.count("phi")) return kNaN;
+  const io::SectionMap& phi = set.maps.at("phi");
+  const io::SectionMap& vx = set.maps.at("vx");
+  double q = 0.0;
+  for (Eigen::Index i = 0; i < phi.rows(); ++i)
+    for (Eigen::Index k = 0; k < phi.cols(); ++k)
+      if (std::isfinite(vx(i, k)) && std::isfinite(phi(i, k))) q += phi(i, k) * vx(i, k);
+  return q * grid.dy * grid.dz;
+}
+
 io::Profiles combine_sets(const BinGrid& grid, const std::vector<SetFields>& sets) {
   if (sets.empty()) throw Error("coarse graining: no averaging sets", ErrorKind::internal);
   io::Profiles p;
@@ -402,6 +413,9 @@ io::Profiles combine_sets(const BinGrid& grid, const std::vector<SetFields>& set
   } else {
     p.fine_number_density = io::SectionMap::Zero(long(grid.n_fine), long(grid.nz));
   }
+  p.set_flow_rate.resize(Eigen::Index(sets.size()));
+  for (std::size_t k = 0; k < sets.size(); ++k) p.set_flow_rate[Eigen::Index(k)] = volume_flow_rate(sets[k], grid);
+  if (!p.set_flow_rate.allFinite()) p.set_flow_rate.resize(0);
   p.measurement["sets"] = n;
   p.measurement["bin_dy"] = grid.dy;
   p.measurement["bin_dz"] = grid.dz;

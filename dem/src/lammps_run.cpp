@@ -11,8 +11,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "granflow/dem/flow_history.hpp"
 #include "granflow/dem/lammps_deck.hpp"
 #include "granflow/dem/lammps_profiles.hpp"
+#include "granflow/dem/set_trend.hpp"
 #include "granflow/io/error.hpp"
 
 namespace granflow::dem {
@@ -201,6 +203,7 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   SteadyStateCriterion criterion = options.steady;
   criterion.window = scene.run.steady_window;
   SteadyStateDetector detector(criterion);
+  FlowHistory history;
   bool steady = false;
   double t = 0.0;
   std::int64_t observed_step = 0;  // a run prints its first step too: the tilt, or the last one's end
@@ -218,6 +221,7 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
       if (step <= observed_step) continue;
       observed_step = step;
       detector.add(o);
+      history.add(o);
       steady = detector.steady();
     }
     fs::remove(fs::path(folder) / in);
@@ -270,6 +274,8 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   p.measurement["ranks"] = options.ranks;
   p.measurement["base_bed_packing_fraction"] = initial.base().bed_packing_fraction;
   p.measurement["base_slice_packing_fraction"] = initial.base().slice_packing_fraction;
+  p.history = history.series();  // the transient's observations (times after the tilt)
+  record_set_trend(p);
   return p;
 }
 

@@ -10,6 +10,7 @@
 
 #include "granflow/dem/checkpoint.hpp"
 #include "granflow/dem/coarse_grain.hpp"
+#include "granflow/dem/flow_history.hpp"
 #include "granflow/dem/measurement_setup.hpp"
 #include "granflow/dem/set_trend.hpp"
 #include "granflow/dem/settling.hpp"
@@ -84,48 +85,6 @@ FlowObservation observe(const Simulation& sim) {
   double m = 0.0, p = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) m += s.mass[i], p += s.mass[i] * s.vx[i];
   return {sim.time(), sim.kinetic_energy() / double(s.size()), p / m};
-}
-
-// The run's time series from the tilt on, in the checkpoint and the profiles file.
-struct FlowHistory {
-  std::vector<double> time, kinetic_energy, flow_velocity;
-
-  void add(const FlowObservation& o) {
-    time.push_back(o.time);
-    kinetic_energy.push_back(o.kinetic_energy);
-    flow_velocity.push_back(o.flow_velocity);
-  }
-  void save(io::Hdf5Writer& out) const {
-    if (time.empty()) return;
-    out.write("/history/time", time);
-    out.write("/history/kinetic_energy", kinetic_energy);
-    out.write("/history/flow_velocity", flow_velocity);
-  }
-  // Checkpoints from before the history was kept have none: it starts at the resume.
-  void load(const io::Hdf5Reader& in) {
-    if (!in.has("/history/time")) return;
-    time = in.read_doubles("/history/time");
-    kinetic_energy = in.read_doubles("/history/kinetic_energy");
-    flow_velocity = in.read_doubles("/history/flow_velocity");
-  }
-  std::map<std::string, Eigen::VectorXd> series() const {
-    if (time.empty()) return {};
-    auto vector = [](const std::vector<double>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size())).eval(); };
-    return {{"time", vector(time)}, {"kinetic_energy", vector(kinetic_energy)}, {"flow_velocity", vector(flow_velocity)}};
-  }
-};
-
-// Volume flow rate of one set, Q = Σ φ vx Δy Δz over the bins holding material (vx is the
-// mass-weighted bin mean, so φ vx is the bin's volume flux density); NaN without φ or vx.
-double set_flow_rate(const SetFields& set, const BinGrid& grid) {
-  if (!set.maps.count("vx") || !set.maps.count("phi")) return NAN;
-  const io::SectionMap& phi = set.maps.at("phi");
-  const io::SectionMap& vx = set.maps.at("vx");
-  double q = 0.0;
-  for (Eigen::Index i = 0; i < phi.rows(); ++i)
-    for (Eigen::Index k = 0; k < phi.cols(); ++k)
-      if (std::isfinite(vx(i, k)) && std::isfinite(phi(i, k))) q += phi(i, k) * vx(i, k);
-  return q * grid.dy * grid.dz;
 }
 
 }  // namespace
@@ -282,17 +241,7 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   p.measurement["base_bed_packing_fraction"] = sim->base().bed_packing_fraction;
   p.measurement["base_slice_packing_fraction"] = sim->base().slice_packing_fraction;
   p.history = history.series();
-  // Do the sets drift? A transient that passed the steady-state test shows here.
-  p.set_flow_rate.resize(Eigen::Index(sets.size()));
-  for (std::size_t k = 0; k < sets.size(); ++k) p.set_flow_rate[Eigen::Index(k)] = set_flow_rate(sets[k], *grid);
-  if (p.set_flow_rate.allFinite()) {
-    const SetTrend trend = set_trend(p.set_flow_rate);
-    p.measurement["set_flow_rate_change"] = trend.relative_change;
-    p.measurement["set_flow_rate_t"] = trend.t_statistic;
-    p.measurement_notes["set_trend"] = !trend.tested ? "untested (fewer than 3 sets)"
-                                       : trend.significant ? "drifting (flow rate trend over the sets, 95 %)"
-                                                           : "none";
-  }
+  record_set_trend(p);  // a transient that passed the steady-state test shows here
   return p;
 }
 

@@ -32,4 +32,14 @@ SetTrend set_trend(const Eigen::VectorXd& values) {
   return trend;
 }
 
+void record_set_trend(io::Profiles& p) {
+  if (p.set_flow_rate.size() == 0 || !p.set_flow_rate.allFinite()) return;
+  const SetTrend trend = set_trend(p.set_flow_rate);
+  p.measurement["set_flow_rate_change"] = trend.relative_change;
+  if (trend.tested) p.measurement["set_flow_rate_t"] = trend.t_statistic;
+  p.measurement_notes["set_trend"] = !trend.tested      ? "untested (fewer than 3 sets)"
+                                     : trend.significant ? "drifting (flow rate trend over the sets, 95 %)"
+                                                         : "none";
+}
+
 }  // namespace granflow::dem

@@ -199,6 +199,13 @@ TEST(LammpsEngine, DemCommandRunsTheStagedScheduleThroughLammps) {
   // The bed carries its weight: the deepest flowing bins are dense and under pressure.
   EXPECT_GT(p.mean.at("phi")(1, 2), 0.4);
   EXPECT_GT(p.mean.at("pressure")(1, 2), 0.0);
+  // The same run record as the native engine: each set's flow rate, their trend, the history the
+  // steady-state test watched (KE and vx every 0.5 of the transient, from the tilt on).
+  EXPECT_EQ(p.set_flow_rate.size(), 2);
+  EXPECT_TRUE(p.measurement_notes.count("set_trend"));
+  ASSERT_TRUE(p.history.count("flow_velocity"));
+  EXPECT_GE(p.history.at("time").size(), 2);
+  EXPECT_GT(p.history.at("flow_velocity").maxCoeff(), 0.0);
   // The work folder keeps the deck, logs and the last restart; the dumps were coarse-grained and removed.
   EXPECT_TRUE(std::filesystem::exists(out + ".lammps/in.granflow"));
   EXPECT_TRUE(std::filesystem::is_empty(out + ".lammps/dumps"));

@@ -100,9 +100,13 @@ class CrossSectionAccumulator {
 void save_set(io::Hdf5Writer& out, const std::string& group, const SetFields& set);
 SetFields load_set(const io::Hdf5Reader& in, const std::string& group);
 
-// Mean and standard deviation (over sets, n − 1) of every field into a profiles struct; the grid,
-// the fine bins and the fields are set, the scene, provenance and measurement notes are left to
-// the caller.
+// Volume flow rate of one set, Q = Σ φ vx Δy Δz over the bins holding material (vx is the
+// mass-weighted bin mean, so φ vx is the bin's volume flux density); NaN without φ or vx.
+double volume_flow_rate(const SetFields& set, const BinGrid& grid);
+
+// Mean and standard deviation (over sets, n − 1) of every field into a profiles struct, and each
+// set's volume flow rate; the grid, the fine bins and the fields are set, the scene, provenance
+// and measurement notes are left to the caller.
 io::Profiles combine_sets(const BinGrid& grid, const std::vector<SetFields>& sets);
 
 // Fraction of the branch segment a → b (projected on y–z) inside each bin: calls

@@ -7,6 +7,8 @@
 // 5 % of runs; a transient whose change over the sets is large against their scatter is caught.
 #include <Eigen/Core>
 
+#include "granflow/io/profiles_file.hpp"
+
 namespace granflow::dem {
 
 struct SetTrend {
@@ -17,6 +19,10 @@ struct SetTrend {
 };
 
 SetTrend set_trend(const Eigen::VectorXd& values);
+
+// Writes the trend of the profiles' set flow rates into /measurement: set_flow_rate_change,
+// set_flow_rate_t and the note set_trend = none / drifting / untested; nothing without the rates.
+void record_set_trend(io::Profiles& profiles);
 
 // Student's t quantile t_{0.975, dof}: exact table to 10 degrees of freedom, then
 // 1.96 + 2.5/dof (within 0.002 of the exact values up to 30 and beyond).
