@@ -14,25 +14,18 @@
 #include "granflow/continuum/prediction.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
+#include "../tests/continuum/continuum_scenes.hpp"
 
 using namespace granflow;
 
 namespace {
 
-fitting::Rheology table_one() {
-  return fitting::read_rheology_file(GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json").rheology;
-}
+using testing::table_one;
 
+// The tests' channel at the paper's β = 28°, with the solver method and grid stretching set.
 io::Scene scene_of(double H, const std::string& walls, double mu_w, int ny, int nz, double tolerance,
                    const std::string& method, double stretching = 0.0) {
-  io::Scene s;
-  s.channel.inclination_deg = 28.0;
-  s.channel.wall_friction = mu_w;
-  s.continuum.height = H;
-  s.continuum.wall_condition = walls;
-  s.continuum.ny = ny;
-  s.continuum.nz = nz;
-  s.continuum.tolerance = tolerance;
+  io::Scene s = testing::channel_scene(H, 28.0, walls, mu_w, ny, nz, tolerance);
   s.continuum.method = method;
   s.continuum.stretching = stretching;
   return s;
