@@ -34,9 +34,10 @@ continuum::Q6Source q6_source(const std::string& text, const fitting::Rheology& 
   return continuum::q6_from_profiles(text);
 }
 
-void print_summary(const continuum::Prediction& p, const std::string& output) {
+void print_summary(const continuum::Prediction& p, const io::Scene& scene, const std::string& output) {
   const auto& s = p.stats;
   std::printf("outcome                  %s\n", continuum::outcome_name(p.outcome));
+  std::printf("wall friction mu_w       %.4g (%s)\n", scene.channel.wall_friction, scene.continuum.wall_condition.c_str());
   std::printf("height H                 %.6g\n", p.height);
   std::printf("flow rate (int phi vx)   %.6g\n", p.flow_rate);
   std::printf("surface centre velocity  %.6g\n", p.surface_centre_velocity);
@@ -70,7 +71,7 @@ void run_predict(const PredictOptions& options, const Invocation& invocation) {
   p.field.provenance.wall_time_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   io::write_field(options.output_path, p.field);
-  print_summary(p, options.output_path);
+  print_summary(p, scene, options.output_path);
 }
 
 }  // namespace
