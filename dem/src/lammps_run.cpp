@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "granflow/dem/flow_history.hpp"
@@ -177,7 +178,11 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   const auto wall_start = Clock::now();
   const LammpsInstallation lammps = find_lammps(options.ranks);
   const std::string folder = options.work_folder;
-  const Simulation initial = Simulation::channel(scene, 1);
+  if (options.settled && options.settled->particles().size() != std::size_t(scene.particles.count))
+    throw Error("dem --engine lammps: the settled state has " + std::to_string(options.settled->particles().size()) +
+                " particles, the scene " + std::to_string(scene.particles.count));
+  std::optional<Simulation> channel;
+  const Simulation& initial = options.settled ? *options.settled : channel.emplace(Simulation::channel(scene, 1));
   write_work_folder(scene, initial, folder, options.ranks);
   const fs::path dumps = fs::path(folder) / kLammpsDumpFolder;
   for (const auto& entry : fs::directory_iterator(dumps)) fs::remove(entry.path());
@@ -191,13 +196,27 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
     options.progress(p);
   };
 
-  // 1. Settle untilted, tilt (time 0 is the tilt from here on).
-  report("lammps settling", 0.0);
-  const std::string settle_log = stages.run("settle", {{"stage", "settle"}, {"state", kLammpsDataFile}, {"out", "flow0.restart"}});
-  const LoopTimes settle_loops = read_loop_times(settle_log);
-  double settle_time = 0.0;  // soft runs at dt·dt_factor, the last (relaxation) at dt
-  for (std::size_t k = 0; k < settle_loops.steps.size(); ++k)
-    settle_time += double(settle_loops.steps[k]) * dt * (k + 1 < settle_loops.steps.size() ? SettleOptions{}.dt_factor : 1.0);
+  // The state the next stage starts from: a restart the last stage wrote, or the settled state's
+  // data file (read_data 1; its contact histories are zero, the native engine's are not).
+  std::string state = options.settled ? kLammpsDataFile : "flow0.restart";
+  const auto state_vars = [&]() -> std::vector<std::pair<std::string, std::string>> {
+    return {{"state", state}, {"read_data", state == kLammpsDataFile ? "1" : "0"}};
+  };
+  const auto next_state = [&](const std::string& out) {
+    if (state != kLammpsDataFile) fs::remove(fs::path(folder) / state);
+    state = out;
+  };
+
+  // 1. Settle untilted, tilt (time 0 is the tilt from here on) — unless the state is settled.
+  double settle_time = options.settled ? options.settled->time() : 0.0;
+  if (!options.settled) {
+    report("lammps settling", 0.0);
+    const std::string settle_log = stages.run("settle", {{"stage", "settle"}, {"state", kLammpsDataFile}, {"out", state}});
+    const LoopTimes settle_loops = read_loop_times(settle_log);
+    // soft runs at dt·dt_factor, the last (relaxation) at dt
+    for (std::size_t k = 0; k < settle_loops.steps.size(); ++k)
+      settle_time += double(settle_loops.steps[k]) * dt * (k + 1 < settle_loops.steps.size() ? SettleOptions{}.dt_factor : 1.0);
+  }
 
   // 2. Transient: at least settle_time, then windows until steady or max_steady_wait is spent.
   SteadyStateCriterion criterion = options.steady;
@@ -209,13 +228,13 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   std::int64_t observed_step = 0;  // a run prints its first step too: the tilt, or the last one's end
   int window = 0;
   const auto flow = [&](double duration) {
-    const std::string in = "flow" + std::to_string(window) + ".restart";
     const std::string out = "flow" + std::to_string(window + 1) + ".restart";
     const std::string observations = "observations" + std::to_string(window) + ".txt";
     report("lammps transient", t);
     const std::int64_t steps = lammps_steps(duration, dt);
-    stages.run("flow" + std::to_string(window),
-               {{"stage", "flow"}, {"state", in}, {"out", out}, {"steps", std::to_string(steps)}, {"observations", observations}});
+    auto vars = state_vars();
+    vars.insert(vars.end(), {{"stage", "flow"}, {"out", out}, {"steps", std::to_string(steps)}, {"observations", observations}});
+    stages.run("flow" + std::to_string(window), vars);
     for (const FlowObservation& o : read_observations((fs::path(folder) / observations).string(), dt)) {
       const std::int64_t step = std::llround(o.time / dt);
       if (step <= observed_step) continue;
@@ -224,7 +243,7 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
       history.add(o);
       steady = detector.steady();
     }
-    fs::remove(fs::path(folder) / in);
+    next_state(out);
     t += double(steps) * dt;
     ++window;
   };
@@ -237,16 +256,15 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   const std::int64_t sample_steps = std::max<std::int64_t>(1, lammps_steps(scene.run.sample_interval, dt));
   const std::int64_t total = lammps_steps(double(scene.run.sets) * scene.run.set_time, dt);
   const std::int64_t chunk = sample_steps * static_cast<std::int64_t>(std::max<std::size_t>(1, options.frames_per_run));
-  std::string state = "flow" + std::to_string(window) + ".restart";
   double measure_seconds = 0.0, measure_steps = 0.0;
   std::string version;
   for (std::int64_t done = 0, run = 0; done < total; ++run) {
     const std::int64_t steps = std::min(chunk, total - done);
     const std::string out = "measure" + std::to_string(run + 1) + ".restart";
     report("lammps measuring", t + double(done) * dt);
-    const std::string log = stages.run("measure" + std::to_string(run),
-                                       {{"stage", "measure"}, {"state", state}, {"out", out},
-                                        {"steps", std::to_string(steps)}, {"reset_clock", run == 0 ? "1" : "0"}});
+    auto vars = state_vars();
+    vars.insert(vars.end(), {{"stage", "measure"}, {"out", out}, {"steps", std::to_string(steps)}, {"reset_clock", run == 0 ? "1" : "0"}});
+    const std::string log = stages.run("measure" + std::to_string(run), vars);
     if (version.empty()) version = lammps_version(log);
     const LoopTimes loops = read_loop_times(log);
     for (std::size_t k = 0; k < loops.steps.size(); ++k)
@@ -255,8 +273,7 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
     for (const auto& entry : fs::directory_iterator(dumps)) files.push_back(entry.path().string());
     measurement.add_dumps(files);
     for (const std::string& f : files) fs::remove(f);
-    fs::remove(fs::path(folder) / state);
-    state = out;
+    next_state(out);
     done += steps;
   }
 

@@ -114,6 +114,13 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
       accumulator->load(in, "/measurement/current");
       for (std::size_t k = 0; k < state.next_set; ++k) sets.push_back(load_set(in, "/measurement/set" + std::to_string(k)));
     }
+  } else if (options.settled) {
+    if (options.settled->particles().size() != std::size_t(scene.particles.count))
+      throw Error("dem: the settled state has " + std::to_string(options.settled->particles().size()) +
+                  " particles, the scene " + std::to_string(scene.particles.count));
+    sim.emplace(*options.settled);
+    sim->set_threads(options.threads);
+    sim->set_model(model_from_scene(scene));  // the scene's law (untilted) on the given particles
   } else {
     sim.emplace(Simulation::channel(scene, options.threads));
   }
@@ -158,7 +165,7 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   };
 
   if (state.stage == "settling") {
-    settle_untilted(*sim, SettleOptions{}, options.progress);
+    if (!options.settled) settle_untilted(*sim, SettleOptions{}, options.progress);
     sim->set_gravity(gravity_at_inclination(io::inclination_rad(scene.channel)));
     state.stage = "transient";
     state.tilt_time = sim->time();

@@ -1,18 +1,19 @@
 // The two engines agree statistically on a taller scene (≈ 10 d, further from arrest) averaged
-// longer, over 8 seeds (label slow: several minutes). See lammps_agreement.hpp for why seeds and
-// the statistic.
+// longer, over 8 shared settled beds (label slow: several minutes), and the same test rejects
+// native runs with the sidewall friction doubled. See lammps_agreement.hpp for why shared beds
+// and the statistic.
 #include "lammps_agreement.hpp"
 
 namespace granflow::dem {
 namespace {
 
-TEST(LammpsAgreementSlow, PhiAndVxAgreeWithinTheSpreadOverSeeds) {
+TEST(LammpsAgreementSlow, PhiAndVxAgreeWithinTheSpreadOverSharedBeds) {
   GRANFLOW_SKIP_WITHOUT_LAMMPS();
   ::granflow::testing::expect_engines_agree(
       "[channel]\nlength = 6.0\nwidth = 6.0\n[particles]\ncount = 400\n"
       "[run]\nsettle_time = 10.0\nmax_steady_wait = 0.0\nsets = 4\nset_time = 2.5\nsample_interval = 0.25\n"
       "[measure]\nq6_cutoff = 1.4\nfields = [\"phi\", \"vx\"]\n",
-      8, 0.01);
+      8, 0.01, {{"mu_pw doubled (0.2)", [](io::Scene& s) { s.channel.wall_friction *= 2.0; }}});
 }
 
 }  // namespace

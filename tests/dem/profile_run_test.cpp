@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "../io/test_files.hpp"
+#include "granflow/dem/settling.hpp"
 #include "granflow/io/error.hpp"
 
 namespace granflow::dem {
@@ -119,6 +120,42 @@ TEST(ProfileRun, AResumedRunEqualsTheUninterruptedOne) {
   ASSERT_EQ(resumed.history.size(), 3u);
   for (const auto& [name, series] : whole.history) EXPECT_TRUE(resumed.history.at(name) == series) << name;
   EXPECT_TRUE(resumed.set_flow_rate == whole.set_flow_rate);
+}
+
+// A run given the settled state (ProfileRunOptions::settled) continues exactly as the run that
+// settles its own channel: the same profiles and history, bit for bit with one thread; the scene,
+// not the state, gives the law (another μpw changes the flow).
+TEST(ProfileRun, ARunFromTheSettledChannelEqualsTheRunThatSettlesIt) {
+  io::Scene scene = small_scene(22.0, 150, 1.0, 2);
+  scene.channel.wall_friction = 0.1;
+  scene.run.settle_time = 1.0;
+  scene.run.max_steady_wait = 0.0;
+  ProfileRunOptions options;
+  const io::Profiles whole = run_profiles(scene, options);
+  Simulation bed = Simulation::channel(scene, 1);
+  settle_untilted(bed, SettleOptions{});
+  options.settled = &bed;
+  const io::Profiles from_bed = run_profiles(scene, options);
+  ASSERT_EQ(from_bed.mean.size(), whole.mean.size());
+  for (const auto& [name, map] : whole.mean) {
+    const io::SectionMap& other = from_bed.mean.at(name);
+    for (Eigen::Index i = 0; i < map.size(); ++i) {
+      const double a = map.data()[i], b = other.data()[i];
+      EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << name << " " << a << " " << b;
+    }
+  }
+  for (const auto& [name, series] : whole.history) EXPECT_TRUE(from_bed.history.at(name) == series) << name;
+  EXPECT_EQ(from_bed.measurement.at("tilt_time"), whole.measurement.at("tilt_time"));
+
+  io::Scene rough = scene;
+  rough.channel.wall_friction = 0.5;
+  const io::SectionMap vx_rough = run_profiles(rough, options).mean.at("vx"), &vx = whole.mean.at("vx");
+  double change = 0.0;
+  for (Eigen::Index i = 0; i < vx.size(); ++i)
+    if (std::isfinite(vx.data()[i]) && std::isfinite(vx_rough.data()[i])) change = std::max(change, std::abs(vx_rough.data()[i] - vx.data()[i]));
+  EXPECT_GT(change, 0.0);
+  scene.particles.count = 149;
+  EXPECT_THROW(run_profiles(scene, options), Error);
 }
 
 TEST(ProfileRun, SetFlowRatesAgreeWithTheMassAveragedVelocityOfTheSamePhases) {

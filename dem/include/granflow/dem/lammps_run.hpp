@@ -3,7 +3,9 @@
 // driven stage by stage with `mpirun -np N lmp` (or `lmp` alone for one rank) on the deck of
 // lammps_deck.hpp, each stage continuing from the restart file the previous one wrote:
 //   1. the scene's own initial state (Simulation::channel: base and particles from the seed) as a
-//      data file; settle untilted (softened law, the native criterion), relax, tilt;
+//      data file; settle untilted (softened law, the native criterion), relax, tilt — or, given a
+//      settled state (options.settled, e.g. the native engine's, which run_profiles can tilt too),
+//      that state as the data file, read by the first flow stage (read_data 1): no settling;
 //   2. flow settle_time, then windows of the steady-state window until SteadyStateDetector passes
 //      on LAMMPS's KE/N and vx (printed every observation interval) or max_steady_wait is spent;
 //   3. measure sets × set_time in runs of at most frames_per_run samples; after each run its dumps
@@ -34,6 +36,9 @@ struct LammpsRunOptions {
   std::size_t frames_per_run = 40;      // samples per measuring LAMMPS run
   ProgressCallback progress;            // stage and simulated time at every stage boundary
   io::Provenance provenance;
+  // A settled, untilted state of this scene to tilt instead of settling the scene's own channel
+  // (not owned; nullptr: the channel). LAMMPS starts it with every contact history zero.
+  const Simulation* settled = nullptr;
 };
 
 io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions& options);

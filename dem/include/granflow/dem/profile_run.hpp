@@ -1,6 +1,8 @@
 #pragma once
 // A profile run: the DEM measurement of a scene from start to profiles (granflow dem).
-//   1. build the channel (bumpy base, N particles) and settle it untilted;
+//   1. build the channel (bumpy base, N particles) and settle it untilted — or start from a given
+//      settled state (options.settled: its particles, base, contact histories and time; the model
+//      is the scene's), e.g. one bed that both engines flow from (lammps_run.hpp);
 //   2. tilt to β and run at least settle_time, then until the steady-state test of
 //      steady_state.hpp passes or max_steady_wait more has passed (then the file says
 //      steady_state = "not reached": the averages are of a transient);
@@ -37,6 +39,10 @@ struct ProfileRunOptions {
   // Called every snapshot_every of simulated time after the tilt (0: never).
   std::function<void(const Simulation&)> snapshot;
   double snapshot_every = 0.0;
+  // A settled, untilted state of this scene to tilt instead of building and settling the channel
+  // (not owned; nullptr: the scene's own channel). Not used when resuming. The scene's law
+  // replaces the state's (Simulation::set_model: the walls' friction kind must be the same).
+  const Simulation* settled = nullptr;
 };
 
 io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& options);
