@@ -13,7 +13,7 @@ TEST(LammpsAgreementSlow, PhiAndVxAgreeWithinTheSpreadOverSharedBeds) {
       "[channel]\nlength = 6.0\nwidth = 6.0\n[particles]\ncount = 400\n"
       "[run]\nsettle_time = 10.0\nmax_steady_wait = 0.0\nsets = 4\nset_time = 2.5\nsample_interval = 0.25\n"
       "[measure]\nq6_cutoff = 1.4\nfields = [\"phi\", \"vx\"]\n",
-      8, 0.01, {{"mu_pw doubled (0.2)", [](io::Scene& s) { s.channel.wall_friction *= 2.0; }}});
+      16, 0.01, {{"mu_pw doubled (0.2)", [](io::Scene& s) { s.channel.wall_friction *= 2.0; }}});
 }
 
 }  // namespace

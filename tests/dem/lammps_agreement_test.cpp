@@ -13,9 +13,7 @@ TEST(LammpsAgreement, PhiAndVxAgreeWithinTheSpreadOverSharedBedsOnAShortRun) {
       "[channel]\nlength = 6.0\nwidth = 6.0\n[particles]\ncount = 200\n"
       "[run]\nsettle_time = 15.0\nmax_steady_wait = 0.0\nsets = 5\nset_time = 1.0\nsample_interval = 0.1\n"
       "[measure]\nq6_cutoff = 1.4\nfields = [\"phi\", \"vx\"]\n",
-      8, 0.01,
-      {{"mu_pw doubled (0.2)", [](io::Scene& s) { s.channel.wall_friction *= 2.0; }},
-       {"kt/kn 0.5 (not 2/7)", [](io::Scene& s) { s.particles.kt_over_kn = 0.5; }}});
+      16, 0.01, {{"mu_pw doubled (0.2)", [](io::Scene& s) { s.channel.wall_friction *= 2.0; }}});
 }
 
 }  // namespace

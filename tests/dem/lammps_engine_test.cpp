@@ -1,7 +1,7 @@
 // The LAMMPS engine end to end (skipped when LAMMPS is not installed): the deck dumps a known
 // configuration that coarse-grains to the native engine's own fields for the same particles to
 // round-off, the staged `granflow dem --engine lammps` run writes profiles, and without LAMMPS the
-// command says `make deps-lammps` (exit 2).
+// command says `make deps-lammps` (exit 2); a run from a given settled state skips settling.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -209,6 +209,31 @@ TEST(LammpsEngine, DemCommandRunsTheStagedScheduleThroughLammps) {
   // The work folder keeps the deck, logs and the last restart; the dumps were coarse-grained and removed.
   EXPECT_TRUE(std::filesystem::exists(out + ".lammps/in.granflow"));
   EXPECT_TRUE(std::filesystem::is_empty(out + ".lammps/dumps"));
+}
+
+// From a given settled state (LammpsRunOptions::settled) the LAMMPS run skips settling: its first
+// flow stage reads that state as the data file, and the tilt is the state's time.
+TEST(LammpsEngine, ARunFromASettledStateTiltsItWithoutSettling) {
+  GRANFLOW_SKIP_WITHOUT_LAMMPS();
+  ::granflow::testing::ScratchFolder folder;
+  const io::Scene scene = io::parse_scene(
+      "[channel]\nlength = 6.0\nwidth = 6.0\n[particles]\ncount = 150\n"
+      "[run]\nsettle_time = 0.5\nmax_steady_wait = 0.0\nsets = 2\nset_time = 0.3\nsample_interval = 0.1\n",
+      "settled.toml");
+  Simulation bed = Simulation::channel(scene, 1);
+  settle_untilted(bed, SettleOptions{});
+  LammpsRunOptions options;
+  options.work_folder = folder.file("run");
+  options.settled = &bed;
+  const io::Profiles p = run_lammps_profiles(scene, options);
+  EXPECT_FALSE(std::filesystem::exists(folder.file("run/settle.log")));
+  EXPECT_TRUE(std::filesystem::exists(folder.file("run/flow0.log")));
+  EXPECT_EQ(p.measurement.at("tilt_time"), bed.time());
+  EXPECT_EQ(p.measurement.at("frames_left_out"), 0.0);
+  EXPECT_GT(p.mean.at("phi")(1, 2), 0.4);  // the settled bed, not a falling cloud
+  Simulation other = Simulation::channel(io::parse_scene("[particles]\ncount = 100\n", "other.toml"), 1);
+  options.settled = &other;
+  EXPECT_THROW(run_lammps_profiles(scene, options), Error);
 }
 
 TEST(LammpsEngine, WithoutLammpsTheCommandSaysHowToInstallIt) {
