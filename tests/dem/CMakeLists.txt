@@ -18,6 +18,6 @@ granflow_test(lammps_dump_test SOURCES lammps_dump_test.cpp LIBS granflow_dem)
 add_dependencies(lammps_dump_test granflow)
 granflow_test(lammps_engine_test SOURCES lammps_engine_test.cpp LIBS granflow_dem)
 add_dependencies(lammps_engine_test granflow)
-# Labelled slow: each runs both engines over 8 seeds (minutes; lammps_agreement.hpp).
+# Labelled slow: each runs both engines on 16 shared settled beds (minutes; lammps_agreement.hpp).
 granflow_test(lammps_agreement_test SOURCES lammps_agreement_test.cpp LIBS granflow_dem SLOW)
 granflow_test(lammps_agreement_slow_test SOURCES lammps_agreement_slow_test.cpp LIBS granflow_dem SLOW)

@@ -19,7 +19,9 @@
 // layer locks into the bumps decides how fast the bed starts. Flowing from one bed, the engines'
 // realisations of a seed stay correlated through it, so the paired differences below are smaller
 // than for independently settled beds (per-seed mean vx over t = 15–20: sd of the difference 0.07
-// against 0.13) and the test detects smaller differences. The bed is the native engine's own
+// against 0.13; in the top row of the fast scene 0.08, each engine's own spread 0.16–0.17) and the
+// test detects smaller differences. A wrong law decorrelates the pair again (sd 0.16 there with
+// μpw doubled): the power against it comes as much from the number of beds as from the sharing. The bed is the native engine's own
 // settled state; LAMMPS starts it with every contact history zero (the data file has none), the
 // native engine keeps its own — a difference of one step's tangential forces at the tilt.
 //
