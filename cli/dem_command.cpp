@@ -104,11 +104,7 @@ void run_lammps(const io::Scene& scene, const DemOptions& options, const Invocat
   run.ranks = options.ranks;
   run.work_folder = folder;
   run.provenance = io::make_provenance(invocation.argc, invocation.argv);
-  if (isatty(STDERR_FILENO))
-    run.progress = [](const dem::Progress& p) {
-      std::fprintf(stderr, "\r%-20s t = %.1f after the tilt   ", p.stage.c_str(), p.time);
-      std::fflush(stderr);
-    };
+  run.progress = terminal_progress();
   io::Profiles profiles = dem::run_lammps_profiles(scene, run);
   if (run.progress) std::fprintf(stderr, "\n");
   io::write_profiles(options.output_path, profiles);

@@ -188,12 +188,33 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   for (const auto& entry : fs::directory_iterator(dumps)) fs::remove(entry.path());
   const LammpsStages stages(lammps, options.ranks, folder);
   const double dt = scene.run.dt;
-  const auto report = [&](const std::string& stage, double time) {
+  // Progress, stage by stage (LAMMPS runs whole stages): simulated particle-steps per wall second
+  // over the stages so far, the ETA of the current stage's end, and the last observed KE and flow
+  // rate (Σ ½ m v² = N · KE per particle, Q = Σ m vx / Lx = M v̄x / Lx).
+  const double particles = double(scene.particles.count);
+  double total_mass = 0.0;
+  for (std::size_t i = 0; i < initial.particles().size(); ++i) total_mass += initial.particles().mass[i];
+  double stage_seconds = 0.0, stage_particle_steps = 0.0;
+  FlowObservation last{0.0, 0.0, 0.0};
+  const auto report = [&](const std::string& stage, double time, double end_time) {
     if (!options.progress) return;
     Progress p;
     p.stage = stage;
     p.time = time;
+    p.end_time = end_time;
+    p.particle_steps_per_second = stage_seconds > 0.0 ? stage_particle_steps / stage_seconds : 0.0;
+    p.eta_seconds = p.particle_steps_per_second > 0.0 ? (end_time - time) / dt * particles / p.particle_steps_per_second : NAN;
+    p.kinetic_energy = particles * last.kinetic_energy;
+    p.flow_rate = total_mass * last.flow_velocity / scene.channel.length;
     options.progress(p);
+  };
+  const auto run_stage = [&](const std::string& name, const std::vector<std::pair<std::string, std::string>>& vars,
+                             std::int64_t steps) {
+    const auto t0 = Clock::now();
+    std::string log = stages.run(name, vars);
+    stage_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    stage_particle_steps += double(steps) * particles;
+    return log;
   };
 
   // The state the next stage starts from: a restart the last stage wrote, or the settled state's
@@ -210,7 +231,7 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   // 1. Settle untilted, tilt (time 0 is the tilt from here on) — unless the state is settled.
   double settle_time = options.settled ? options.settled->time() : 0.0;
   if (!options.settled) {
-    report("lammps settling", 0.0);
+    report("lammps settling", 0.0, 0.0);
     const std::string settle_log = stages.run("settle", {{"stage", "settle"}, {"state", kLammpsDataFile}, {"out", state}});
     const LoopTimes settle_loops = read_loop_times(settle_log);
     // soft runs at dt·dt_factor, the last (relaxation) at dt
@@ -230,17 +251,18 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   const auto flow = [&](double duration) {
     const std::string out = "flow" + std::to_string(window + 1) + ".restart";
     const std::string observations = "observations" + std::to_string(window) + ".txt";
-    report("lammps transient", t);
     const std::int64_t steps = lammps_steps(duration, dt);
+    report("lammps transient", t, t + double(steps) * dt);
     auto vars = state_vars();
     vars.insert(vars.end(), {{"stage", "flow"}, {"out", out}, {"steps", std::to_string(steps)}, {"observations", observations}});
-    stages.run("flow" + std::to_string(window), vars);
+    run_stage("flow" + std::to_string(window), vars, steps);
     for (const FlowObservation& o : read_observations((fs::path(folder) / observations).string(), dt)) {
       const std::int64_t step = std::llround(o.time / dt);
       if (step <= observed_step) continue;
       observed_step = step;
       detector.add(o);
       history.add(o);
+      last = o;
       steady = detector.steady();
     }
     next_state(out);
@@ -261,10 +283,10 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   for (std::int64_t done = 0, run = 0; done < total; ++run) {
     const std::int64_t steps = std::min(chunk, total - done);
     const std::string out = "measure" + std::to_string(run + 1) + ".restart";
-    report("lammps measuring", t + double(done) * dt);
+    report("lammps measuring", t + double(done) * dt, t + double(total) * dt);
     auto vars = state_vars();
     vars.insert(vars.end(), {{"stage", "measure"}, {"out", out}, {"steps", std::to_string(steps)}, {"reset_clock", run == 0 ? "1" : "0"}});
-    const std::string log = stages.run("measure" + std::to_string(run), vars);
+    const std::string log = run_stage("measure" + std::to_string(run), vars, steps);
     if (version.empty()) version = lammps_version(log);
     const LoopTimes loops = read_loop_times(log);
     for (std::size_t k = 0; k < loops.steps.size(); ++k)
