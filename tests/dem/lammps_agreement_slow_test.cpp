@@ -1,7 +1,11 @@
 // The two engines agree statistically on a taller scene (≈ 10 d, further from arrest) averaged
-// longer, over 8 shared settled beds (label slow: several minutes), and the same test rejects
-// native runs with the sidewall friction doubled. See lammps_agreement.hpp for why shared beds
-// and the statistic.
+// longer, over 16 shared settled beds (label slow: 6 min), and the same test rejects native runs
+// with the sidewall friction doubled. See lammps_agreement.hpp for why shared beds and the
+// statistic. Measured (13 Dec 2026): largest t/k 0.84 for the engines (it detects |Δφ| > 0.007–0.02
+// and |Δvx| > 0.006 at the base row to 0.13 at the top row); μpw doubled rejected at t/k up to
+// 2.9. LAMMPS's vx is 7–9 % below the native one in every row from the fourth up — within the
+// threshold, but of one sign (the rows of one bed are correlated): the dashpot's time level
+// (dem/README.md) is the candidate.
 #include "lammps_agreement.hpp"
 
 namespace granflow::dem {
