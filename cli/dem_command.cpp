@@ -2,7 +2,8 @@
 // coarse-grained cross-section profiles (dem/profile_run.hpp has the stages).
 //
 // Checkpoints go to PROFILES.h5.checkpoint.h5 every --checkpoint-every time units and at every
-// stage end; --resume continues from there exactly. --snapshots EVERY appends LAMMPS dump frames
+// stage end; --resume continues from there exactly (with a longer run.max_steady_wait, a run that
+// measured a transient goes back to waiting for the steady state). --snapshots EVERY appends LAMMPS dump frames
 // to PROFILES.h5.snapshots.dump. On a terminal a status line shows the stage, simulated time,
 // particle-steps/s, ETA, kinetic energy and flow rate; otherwise only a summary line is printed.
 //
@@ -142,8 +143,11 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
     if (!std::filesystem::exists(run.checkpoint_path))
       throw Error(run.checkpoint_path + ": no checkpoint to resume from");
     dem::LoadedCheckpoint loaded = dem::read_checkpoint(run.checkpoint_path, 1);
+    // The scene may wait longer for the steady state than the run it resumes (profile_run.hpp).
+    if (loaded.scene) loaded.scene->run.max_steady_wait = scene.run.max_steady_wait;
     if (!loaded.scene || io::scene_to_toml(*loaded.scene) != io::scene_to_toml(scene))
-      throw Error(run.checkpoint_path + ": the checkpoint is of a different scene than " + options.scene_path);
+      throw Error(run.checkpoint_path + ": the checkpoint is of a different scene than " + options.scene_path +
+                  " (only run.max_steady_wait may change)");
   }
 
   io::Profiles profiles = dem::run_profiles(scene, run);

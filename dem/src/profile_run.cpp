@@ -109,6 +109,15 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
     state = RunState::from(loaded.labels, options.checkpoint_path);
     io::Hdf5Reader in(options.checkpoint_path, kCheckpointFormat, kCheckpointVersion);
     history.load(in);
+    // A run whose wait ran out before the steady state, resumed with a scene that waits longer
+    // (the wait counts from tilt_time + settle_time), goes back to the transient: sets of a flow
+    // that had not settled are dropped, the flow history is kept.
+    const bool wait_left = sim->time() < state.tilt_time + scene.run.settle_time + scene.run.max_steady_wait;
+    if (state.stage == "measuring" && !std::isfinite(state.steady_time) && wait_left) {
+      state.stage = "transient";
+      state.next_set = 0;
+      state.measure_wall_seconds = state.measure_particle_steps = 0.0;
+    }
     if (state.stage == "measuring") {
       make_measurement();
       accumulator->load(in, "/measurement/current");

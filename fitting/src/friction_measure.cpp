@@ -17,6 +17,23 @@ std::string friction_measure_name(FrictionMeasure measure) {
   return measure == FrictionMeasure::invariant ? "invariant" : "continuum";
 }
 
+io::SectionMap hydrostatic_pressure(const io::Profiles& p) {
+  const Eigen::Index ny = Eigen::Index(p.ny()), nz = Eigen::Index(p.nz());
+  const double dy = ny > 1 ? p.y[1] - p.y[0] : p.scene.measure.bin_dy;
+  const double weight = io::kParticleDensity * std::cos(io::inclination_rad(p.scene.channel));
+  const io::SectionMap& phi = p.mean.at("phi");
+  io::SectionMap P(ny, nz);
+  for (Eigen::Index k = 0; k < nz; ++k) {
+    double above = 0.0;  // Σ φ Δy over the bins above i
+    for (Eigen::Index i = ny - 1; i >= 0; --i) {
+      const double grains = std::isfinite(phi(i, k)) ? phi(i, k) : 0.0;
+      P(i, k) = weight * (0.5 * grains * dy + above);  // P_h = ρp g cos β (½ φ_i + Σ_{j>i} φ_j) Δy
+      above += grains * dy;
+    }
+  }
+  return P;
+}
+
 ContinuumMeasure continuum_measure(const io::Profiles& p, const std::string& source) {
   for (const char* name : {"phi", "vx", "shear_rate", "stress_xy", "stress_xz"})
     if (!p.mean.count(name) || !p.std.count(name))
@@ -24,10 +41,8 @@ ContinuumMeasure continuum_measure(const io::Profiles& p, const std::string& sou
                   "; the continuum friction measure needs phi, vx, shear_rate, stress_xy and stress_xz");
   const Eigen::Index ny = Eigen::Index(p.ny()), nz = Eigen::Index(p.nz());
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double dy = ny > 1 ? p.y[1] - p.y[0] : p.scene.measure.bin_dy;
   const double dz = nz > 1 ? p.z[1] - p.z[0] : p.scene.measure.bin_dz;
-  const double weight = io::kParticleDensity * std::cos(io::inclination_rad(p.scene.channel));
-  const io::SectionMap& phi = p.mean.at("phi");
+  const io::SectionMap P_h = hydrostatic_pressure(p);
   const io::SectionMap& vx = p.mean.at("vx");
   const io::SectionMap& sxy = p.mean.at("stress_xy");
   const io::SectionMap& sxz = p.mean.at("stress_xz");
@@ -35,13 +50,9 @@ ContinuumMeasure continuum_measure(const io::Profiles& p, const std::string& sou
   const io::SectionMap& sxz_std = p.std.at("stress_xz");
   ContinuumMeasure m{io::SectionMap::Constant(ny, nz, nan), io::SectionMap::Constant(ny, nz, nan),
                      io::SectionMap::Constant(ny, nz, nan)};
-  auto grains = [&](Eigen::Index i, Eigen::Index k) { return std::isfinite(phi(i, k)) ? phi(i, k) : 0.0; };
   for (Eigen::Index k = 0; k < nz; ++k) {
-    double above = 0.0;  // Σ φ Δy over the bins above i
-    for (Eigen::Index i = ny - 1; i >= 0; --i) {
-      // P_h = ρp g cos β (½ φ_i + Σ_{j>i} φ_j) Δy
-      const double P = weight * (0.5 * grains(i, k) * dy + above);
-      above += grains(i, k) * dy;
+    for (Eigen::Index i = 0; i < ny; ++i) {
+      const double P = P_h(i, k);
       // ∂z vx: central inside, one-sided in the wall columns.
       const Eigen::Index lo = std::max<Eigen::Index>(k - 1, 0), hi = std::min<Eigen::Index>(k + 1, nz - 1);
       const double dvx_dz = hi > lo ? (vx(i, hi) - vx(i, lo)) / (double(hi - lo) * dz) : 0.0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "granflow/fitting/friction_measure.hpp"
 #include "granflow/fitting/profile_data.hpp"
 #include "granflow/io/error.hpp"
 
@@ -20,20 +21,16 @@ void WallBins::add(const io::Profiles& p, const std::string& source) {
   const io::SectionMap& vx = p.mean.at("vx");
   const io::SectionMap& sxz = p.mean.at("stress_xz");
   const double dy = ny > 1 ? p.y[1] - p.y[0] : p.scene.measure.bin_dy;
-  const double weight = io::kParticleDensity * std::cos(io::inclination_rad(p.scene.channel));
+  const io::SectionMap P_h = hydrostatic_pressure(p);
   const double v_max = vx.unaryExpr([](double v) { return std::isfinite(v) ? v : 0.0; }).maxCoeff();
   for (auto [wall, next] : {std::pair<Eigen::Index, Eigen::Index>{0, 1}, {nz - 1, nz - 2}}) {
     const double H = free_surface_height(p.y, phi.col(wall), dy);
-    double above = 0.0;  // Σ φ Δy above row i
-    for (Eigen::Index i = ny - 1; i >= 0; --i) {
-      const double f = std::isfinite(phi(i, wall)) ? phi(i, wall) : 0.0;
-      const double P = weight * (0.5 * f * dy + above);  // P_h as in friction_measure.hpp
-      above += f * dy;
-      if (!(f >= kMaterial) || !(vx(i, wall) >= kSlidingFraction * v_max)) continue;
+    for (Eigen::Index i = 0; i < ny; ++i) {
+      if (!(phi(i, wall) >= kMaterial) || !(vx(i, wall) >= kSlidingFraction * v_max)) continue;
       if (p.y[i] < kEdgeExclusion || H - p.y[i] < kEdgeExclusion) continue;
       if (!std::isfinite(sxz(i, wall)) || !std::isfinite(sxz(i, next))) continue;
       wall_stress.push_back(std::abs(1.5 * sxz(i, wall) - 0.5 * sxz(i, next)));
-      coulomb_stress.push_back(mu_pw * P);
+      coulomb_stress.push_back(mu_pw * P_h(i, wall));
     }
   }
 }

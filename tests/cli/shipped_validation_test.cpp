@@ -24,6 +24,7 @@ const std::string kData = GRANFLOW_SOURCE_DATA;
 struct Case {
   const char* profile;
   double max_vx_error;
+  friend void PrintTo(const Case& c, std::ostream* os) { *os << c.profile << ", vx error <= " << c.max_vx_error; }
 };
 
 class ShippedValidation : public ::testing::TestWithParam<Case> {};

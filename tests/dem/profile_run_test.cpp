@@ -122,6 +122,43 @@ TEST(ProfileRun, AResumedRunEqualsTheUninterruptedOne) {
   EXPECT_TRUE(resumed.set_flow_rate == whole.set_flow_rate);
 }
 
+// A run that measured a transient (its wait ran out), resumed with a scene that waits longer, goes
+// back to the transient from its last state: the measurement starts later, on the continued
+// flow, and the history runs on without a gap; with the same wait it only rewrites its profiles.
+TEST(ProfileRun, AResumedTransientWithALongerWaitWaitsAgainBeforeMeasuring) {
+  granflow::testing::ScratchFolder dir;
+  io::Scene scene = small_scene(22.0, 150, 1.0, 2);
+  scene.run.settle_time = 1.0;
+  scene.run.max_steady_wait = 1.0;
+  scene.run.steady_window = 1.0;
+  ProfileRunOptions options;
+  options.steady.max_relative_drift = -1.0;  // never steady: every wait runs out
+  options.checkpoint_path = dir.file("run.ckpt.h5");
+  const io::Profiles first = run_profiles(scene, options);
+  ASSERT_EQ(first.measurement_notes.at("steady_state"), "not reached");
+  const double tilt = first.measurement.at("tilt_time");
+  const double first_start = first.measurement.at("measurement_start");
+  EXPECT_NEAR(first_start - tilt, 2.0, 1e-3);  // settle_time + max_steady_wait
+
+  options.resume = true;
+  const io::Profiles same = run_profiles(scene, options);
+  EXPECT_EQ(same.measurement.at("measurement_start"), first_start);
+  EXPECT_TRUE(same.set_flow_rate == first.set_flow_rate);
+
+  scene.run.max_steady_wait = 4.0;
+  const io::Profiles longer = run_profiles(scene, options);
+  // The first run ended at tilt + 2 + 2 sets; waiting resumes there until tilt + 1 + 4, in whole
+  // windows of 1, so the new sets start at tilt + 5 and end at tilt + 7.
+  EXPECT_NEAR(longer.measurement.at("measurement_start") - tilt, 5.0, 1e-3);
+  EXPECT_EQ(longer.measurement.at("tilt_time"), tilt);
+  EXPECT_EQ(longer.measurement_notes.at("steady_state"), "not reached");
+  const Eigen::VectorXd& time = longer.history.at("time");
+  EXPECT_NEAR(time[0], first.history.at("time")[0], 1e-12);
+  EXPECT_NEAR(time[time.size() - 1] - tilt, 7.0, 0.2);
+  for (Eigen::Index k = 1; k < time.size(); ++k) ASSERT_LE(time[k] - time[k - 1], 0.5 + 1e-9) << "gap at " << time[k];
+  EXPECT_FALSE(longer.set_flow_rate == first.set_flow_rate);
+}
+
 // A run given the settled state (ProfileRunOptions::settled) continues exactly as the run that
 // settles its own channel: the same profiles and history, bit for bit with one thread; the scene,
 // not the state, gives the law (another μpw changes the flow).

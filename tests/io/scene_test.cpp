@@ -124,6 +124,7 @@ TEST(Scene, WrongTypeIsNamed) {
 struct RangeCase {
   std::string toml;
   std::string message;
+  friend void PrintTo(const RangeCase& c, std::ostream* os) { *os << c.message; }
 };
 
 class SceneRange : public ::testing::TestWithParam<RangeCase> {};

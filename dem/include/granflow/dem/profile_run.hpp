@@ -15,7 +15,9 @@
 //      (set_trend.hpp: "set_trend" = none / drifting — a transient that passed step 2 shows here).
 // Checkpoints (the whole simulation plus the measurement in progress) are written every
 // checkpoint_every of simulated time and at every stage end; a resumed run continues exactly
-// (bit-identical with one thread). Snapshots, when asked for, do not change the run.
+// (bit-identical with one thread). A run that measured a transient (step 2 ran out of wait),
+// resumed with a longer max_steady_wait, goes back to step 2 from its last state and drops those
+// sets. Snapshots, when asked for, do not change the run.
 #include <functional>
 #include <string>
 

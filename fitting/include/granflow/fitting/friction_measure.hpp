@@ -29,6 +29,10 @@ struct ContinuumMeasure {
   io::SectionMap I, mu, mu_std;
 };
 
+// P_h = ρp g cos β (½ φ_i + Σ_{j>i} φ_j) Δy on every bin of the profile (NaN φ counts as empty);
+// needs phi.
+io::SectionMap hydrostatic_pressure(const io::Profiles& profiles);
+
 // The continuum's μ_c, I_c and the std of μ_c on the profile's bins (NaN where a field is NaN or
 // P_h = 0). Needs phi, vx, shear_rate, stress_xy and stress_xz; an Error names the missing one.
 ContinuumMeasure continuum_measure(const io::Profiles& profiles, const std::string& source);
