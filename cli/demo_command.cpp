@@ -5,7 +5,8 @@
 //      Table I values, and the table says so;
 //   2. print the invariant fit beside the paper's Table I, and the continuum fit;
 //   3. predict each shipped profile's own scene with its q6 map and compare with the DEM — with
-//      the continuum fit, the invariant fit and Table I;
+//      the continuum fit, the invariant fit and Table I — and, with the continuum fit, the held-out
+//      scenes of data/profiles/validation that no fit has seen;
 //   4. draw the paper's figures into ./granflow-demo and say where.
 #include <algorithm>
 #include <cmath>
@@ -34,10 +35,11 @@ fs::path data_folder() {
   return GRANFLOW_SOURCE_DATA;
 }
 
-std::vector<fs::path> shipped_profiles(const fs::path& data) {
+// The profiles files directly in folder, sorted.
+std::vector<fs::path> profiles_in(const fs::path& folder) {
   std::vector<fs::path> paths;
-  if (fs::is_directory(data / "profiles"))
-    for (const auto& e : fs::directory_iterator(data / "profiles"))
+  if (fs::is_directory(folder))
+    for (const auto& e : fs::directory_iterator(folder))
       if (e.path().extension() == ".h5") paths.push_back(e.path());
   std::sort(paths.begin(), paths.end());
   return paths;
@@ -132,7 +134,7 @@ void run_demo() {
   const fs::path out = fs::absolute("granflow-demo");
   fitting::RheologyFile paper = fitting::read_rheology_file((data / "rheology/mandal_khakhar_table1.json").string());
   fitting::quiet_solver_logging();
-  std::vector<fs::path> paths = shipped_profiles(data);
+  std::vector<fs::path> paths = profiles_in(data / "profiles");
   std::printf("granflow demo — DEM profiles → fitted q6-weighted rheology → continuum prediction → comparison\n");
   if (paths.empty()) throw Error("demo: no profiles under " + (data / "profiles").string());
   std::vector<io::Profiles> runs;
@@ -167,13 +169,22 @@ void run_demo() {
   auto validate_all = [&](const char* title, const fitting::RheologyFile& rheology) {
     std::printf("\n%s\n", title);
     std::vector<std::pair<std::string, ValidationRun>> v;
-    for (std::size_t r = 0; r < runs.size(); ++r) v.emplace_back(paths[r].stem().string(), validate_profiles(runs[r], rheology));
+    for (std::size_t r = 0; r < runs.size(); ++r) v.emplace_back(paths[r].stem().string(), validate_profiles(runs[r], rheology, paths[r].string()));
     print_validation_table(v);
     return v;
   };
   const auto validations =
       validate_all("validation: each shipped scene predicted with the continuum-measure fit and its own q6 map",
                    continuum.rheology);
+  // Scenes no fit has seen (data/profiles/validation): the out-of-sample check.
+  const std::vector<fs::path> held_out = profiles_in(data / "profiles/validation");
+  if (!held_out.empty()) {
+    std::printf("\nvalidation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit\n");
+    std::vector<std::pair<std::string, ValidationRun>> v;
+    for (const fs::path& p : held_out)
+      v.emplace_back(p.stem().string(), validate_profiles(io::read_profiles(p.string()), continuum.rheology, p.string()));
+    print_validation_table(v);
+  }
   validate_all("the same with the invariant-measure fit (the paper's mu, used as if it were the closure's)",
                invariant.rheology);
   validate_all("the same with the paper's Table I rheology (mu_w = mu_pw)", paper);

@@ -26,7 +26,7 @@ struct ValidateOptions {
 void run_validate(const ValidateOptions& options, const Invocation&) {
   io::Profiles profiles = io::read_profiles(options.profiles_path);
   fitting::RheologyFile rheology = fitting::read_rheology_file(options.rheology_path);
-  ValidationRun run = validate_profiles(profiles, rheology);
+  ValidationRun run = validate_profiles(profiles, rheology, options.profiles_path);
   const continuum::ValidationReport& r = run.report;
   if (options.json) {
     std::cout << validation_json(run).dump() << "\n";

@@ -3,22 +3,46 @@
 #include <cmath>
 #include <cstdio>
 
+#include "granflow/fitting/wall_friction.hpp"
+
 namespace granflow::cli {
 
-ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::RheologyFile& rheology) {
+ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::RheologyFile& rheology,
+                                const std::string& source) {
   continuum::Q6Source q6 = continuum::q6_from_profile_map(profiles);
+  const double mu_pw = profiles.scene.channel.wall_friction;
   io::Scene scene = profiles.scene;
-  scene.channel.wall_friction = fitting::continuum_wall_friction(rheology, scene.channel.wall_friction);
+  scene.channel.wall_friction = fitting::continuum_wall_friction(rheology, mu_pw);
   ValidationRun run;
   run.wall_friction = scene.channel.wall_friction;
   run.prediction = continuum::predict(scene, rheology.rheology, q6);
   run.report = continuum::compare_with_dem(profiles, run.prediction.field);
+
+  fitting::WallBins wall;
+  wall.add(profiles, source);
+  if (!wall.wall_stress.empty()) run.dem_wall_friction = fitting::wall_friction_ratio(wall).value * mu_pw;
+
+  const auto& ratio = rheology.wall_friction_ratio;
+  if (ratio && ratio->standard_error > 0.0 && !wall.wall_stress.empty()) {
+    auto flow_rate_at = [&](double r) {
+      scene.channel.wall_friction = r * mu_pw;
+      return continuum::predict(scene, rheology.rheology, q6).flow_rate;
+    };
+    const double low = flow_rate_at(ratio->value - ratio->standard_error);
+    const double high = flow_rate_at(ratio->value + ratio->standard_error);
+    // The same relative change on the DEM's bins as on the continuum's grid.
+    run.flow_rate_wall_error = 0.5 * std::abs(low - high) / run.prediction.flow_rate *
+                               run.report.flow_rate_continuum / run.report.flow_rate_dem;
+  }
   return run;
 }
 
 nlohmann::json validation_json(const ValidationRun& run) {
   const continuum::ValidationReport& r = run.report;
+  auto number_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return {{"continuum_wall_friction", run.wall_friction},
+          {"dem_wall_friction", number_or_null(run.dem_wall_friction)},
+          {"flow_rate_wall_error", number_or_null(run.flow_rate_wall_error)},
           {"vx_rel_l2", r.vx_rel_l2},
           {"centreline_rel_l2", r.centreline_rel_l2},
           {"flow_rate_rel_error", r.flow_rate_rel_error},
@@ -33,13 +57,22 @@ nlohmann::json validation_json(const ValidationRun& run) {
 }
 
 void print_validation_table(const std::vector<std::pair<std::string, ValidationRun>>& runs) {
-  std::printf("%-44s %6s %9s %9s %9s %9s %9s %9s %7s %7s\n", "profiles", "mu_w", "vx L2", "centre L2", "Q error",
-              "phi L2", "Q DEM", "Q cont.", "bed DEM", "bed c.");
+  // mu_w: the continuum's wall friction; DEM: the profile's own τw/P_h; ±Q(mu_w): the flow-rate
+  // error's standard error from the wall ratio's.
+  std::printf("%-44s %6s %6s %9s %9s %9s %8s %9s %9s %9s %7s %7s\n", "profiles", "mu_w", "DEM", "vx L2", "centre L2",
+              "Q error", "±Q(mu_w)", "phi L2", "Q DEM", "Q cont.", "bed DEM", "bed c.");
+  auto cell = [](double v, const char* format) {
+    char text[32];
+    if (std::isfinite(v)) std::snprintf(text, sizeof text, format, v);
+    else std::snprintf(text, sizeof text, "-");
+    return std::string(text);
+  };
   for (const auto& [name, run] : runs) {
     const continuum::ValidationReport& r = run.report;
-    std::printf("%-44s %6.3g %8.1f%% %8.1f%% %+8.1f%% %8.1f%% %9.4g %9.4g %7.2f %7.2f\n", name.c_str(), run.wall_friction,
-                100 * r.vx_rel_l2,
-                100 * r.centreline_rel_l2, 100 * r.flow_rate_rel_error, 100 * r.phi_rel_l2, r.flow_rate_dem,
+    std::printf("%-44s %6.3g %6s %8.1f%% %8.1f%% %+8.1f%% %8s %8.1f%% %9.4g %9.4g %7.2f %7.2f\n", name.c_str(),
+                run.wall_friction, cell(run.dem_wall_friction, "%.3g").c_str(), 100 * r.vx_rel_l2,
+                100 * r.centreline_rel_l2, 100 * r.flow_rate_rel_error,
+                cell(100 * run.flow_rate_wall_error, "%.1f%%").c_str(), 100 * r.phi_rel_l2, r.flow_rate_dem,
                 r.flow_rate_continuum, r.fixed_bed_dem, r.fixed_bed_continuum);
   }
 }

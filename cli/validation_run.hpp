@@ -1,6 +1,7 @@
 #pragma once
 // One DEM-vs-continuum validation as validate and demo run it: the profile's own scene predicted
 // with the profile's q6 map, compared with the DEM; and its table and JSON forms.
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -14,13 +15,20 @@
 namespace granflow::cli {
 
 struct ValidationRun {
-  double wall_friction = 0.0;  // the continuum's μw
+  double wall_friction = 0.0;      // the continuum's μw
+  double dem_wall_friction = NAN;  // the profile's own τw/P_h on its sliding wall bins (NaN: none)
+  // The flow-rate error's standard error from the wall ratio's: ½ |Q(r − σr) − Q(r + σr)| / Q_DEM
+  // (NaN when the file has no wall ratio with an error, or the walls do not slide).
+  double flow_rate_wall_error = NAN;
   continuum::Prediction prediction;
   continuum::ValidationReport report;
 };
 
 // The continuum's wall friction is the rheology file's effective one (fitting/wall_friction.hpp).
-ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::RheologyFile& rheology);
+// The flow rate is steep in μw where the walls carry much of the weight (Q changes 2–3 % per 1 %
+// of μw at μpw ≥ 0.1), so the wall ratio's standard error is carried to Q by two more solves.
+ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::RheologyFile& rheology,
+                                const std::string& source);
 nlohmann::json validation_json(const ValidationRun& run);
 void print_validation_table(const std::vector<std::pair<std::string, ValidationRun>>& runs);
 

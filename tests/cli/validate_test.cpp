@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "../io/test_files.hpp"
@@ -46,6 +47,42 @@ TEST(Validate, MissingProfilesFileIsNamed) {
   Result r = run("validate /nonexistent.h5 --rheology " + kTable1);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.output, "granflow: /nonexistent.h5: no such file\n");
+}
+
+// The profile's own wall friction in validate is what fit measures on it, and the flow-rate error
+// from the wall ratio's standard error grows in proportion to it (two solves at r ± σr; the flow
+// rate is smooth in μw, so doubling σr from 0.02 doubles the error to within 10 %).
+TEST(Validate, WallRatioErrorIsCarriedToTheFlowRate) {
+  granflow::testing::ScratchFolder dir;
+  const std::string profiles = GRANFLOW_SOURCE_DATA "/profiles/transient/quick_b26_n1500_mupw0.1.h5";
+  const std::string shipped = GRANFLOW_SOURCE_DATA "/rheology/fitted_continuum.json";
+  Result fit = run("fit " + profiles + " --measure continuum --share I0,b --fallback " + shipped + " -o " +
+                   dir.file("own.json"));
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  std::ifstream own_file(dir.file("own.json"));
+  const double own_ratio = nlohmann::json::parse(own_file)["wall_friction_ratio"]["value"].get<double>();
+
+  auto validate_with_error = [&](double standard_error, const std::string& name) {
+    std::ifstream in(shipped);
+    nlohmann::json rheology = nlohmann::json::parse(in);
+    rheology["wall_friction_ratio"]["stderr"] = standard_error;
+    const std::string path = dir.file(name);
+    std::ofstream(path) << rheology.dump();
+    Result r = run("validate " + profiles + " --rheology " + path + " --json", false);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(r.output);
+  };
+  const nlohmann::json narrow = validate_with_error(0.02, "narrow.json"), wide = validate_with_error(0.04, "wide.json");
+  EXPECT_NEAR(narrow["dem_wall_friction"].get<double>(), 0.1 * own_ratio, 1e-12);
+  const double e1 = narrow["flow_rate_wall_error"].get<double>(), e2 = wide["flow_rate_wall_error"].get<double>();
+  EXPECT_GT(e1, 0.0);
+  EXPECT_NEAR(e2 / e1, 2.0, 0.2);
+  // The frictionless-wall profile has no sliding wall bins: neither number exists.
+  Result r = run("validate " + kProfiles + " --rheology " + shipped + " --json", false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_TRUE(j["dem_wall_friction"].is_null());
+  EXPECT_TRUE(j["flow_rate_wall_error"].is_null());
 }
 
 TEST(Fit, ProfilesWrittenByTheDemMeasurementFitEndToEnd) {
