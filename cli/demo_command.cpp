@@ -6,7 +6,8 @@
 //   2. print the invariant fit beside the paper's Table I, and the continuum fit;
 //   3. predict each shipped profile's own scene with its q6 map and compare with the DEM — with
 //      the continuum fit, the invariant fit and Table I — and, with the continuum fit, the held-out
-//      scenes of data/profiles/validation that no fit has seen;
+//      scenes of data/profiles/validation that no fit has seen, and each steady profile with the
+//      fit to the others (leave-one-out);
 //   4. draw the paper's figures into ./granflow-demo and say where.
 #include <algorithm>
 #include <cmath>
@@ -185,6 +186,24 @@ void run_demo() {
       v.emplace_back(p.stem().string(), validate_profiles(io::read_profiles(p.string()), continuum.rheology, p.string()));
     print_validation_table(v);
   }
+  // Leave-one-out: each steady profile predicted by the continuum fit to all the other ones — how
+  // well one global rheology and wall ratio carry to a scene they were not fitted to.
+  std::vector<std::size_t> steady;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    if (runs[r].measurement_notes.at("steady_state") == "reached") steady.push_back(r);
+  if (steady.size() >= 3) {
+    std::printf("\nleave-one-out: each steady shipped scene predicted with the continuum-measure fit to the others\n");
+    std::vector<std::pair<std::string, ValidationRun>> v;
+    for (std::size_t left_out : steady) {
+      std::vector<io::Profiles> others;
+      std::vector<fs::path> other_paths;
+      for (std::size_t r : steady)
+        if (r != left_out) others.push_back(runs[r]), other_paths.push_back(paths[r]);
+      const MeasureFit fit = fit_measure(fitting::FrictionMeasure::continuum, others, other_paths, paper.rheology);
+      v.emplace_back(paths[left_out].stem().string(), validate_profiles(runs[left_out], fit.rheology, paths[left_out].string()));
+    }
+    print_validation_table(v);
+  }
   validate_all("the same with the invariant-measure fit (the paper's mu, used as if it were the closure's)",
                invariant.rheology);
   validate_all("the same with the paper's Table I rheology (mu_w = mu_pw)", paper);
@@ -193,11 +212,16 @@ void run_demo() {
   std::vector<ProfileRun> series;
   for (std::size_t r = 0; r < runs.size(); ++r)
     series.push_back({run_label(runs[r]), &runs[r], &validations[r].second.prediction.field});
-  std::vector<RheologyPoint> points;
-  for (const fitting::FitBin& b : selection.flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
-  std::vector<std::string> figures = {centreline_profiles_figure(series, out.string()),
-                                      rheology_figure(points, invariant.rheology.rheology, rules.disordered_q6_max, rules.ordered_q6_min, out.string()),
-                                      parity_figure(points, invariant.rheology.rheology, rules.disordered_q6_max, rules.ordered_q6_min, out.string())};
+  std::vector<std::string> figures = {centreline_profiles_figure(series, out.string())};
+  // Figs. 5 and 6 in both measures: the paper's, and the one the predictions use.
+  for (const MeasureFit* fit : {&invariant, &continuum}) {
+    std::vector<RheologyPoint> points;
+    for (const fitting::FitBin& b : fit->selection.flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
+    figures.push_back(rheology_figure(points, fit->rheology.rheology, fit->measure, rules.disordered_q6_max,
+                                      rules.ordered_q6_min, out.string()));
+    figures.push_back(parity_figure(points, fit->rheology.rheology, fit->measure, rules.disordered_q6_max,
+                                    rules.ordered_q6_min, out.string()));
+  }
   for (std::size_t r = 0; r < runs.size(); ++r)
     figures.push_back(cross_section_figure(series[r], out.string(), "cross_section_" + paths[r].stem().string()));
   std::printf("\nfigures (PNG, with their gnuplot scripts) in %s:\n", out.c_str());

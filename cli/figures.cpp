@@ -126,10 +126,19 @@ void add_groups(GnuplotFigure& fig, const std::vector<RheologyPoint>& points, do
   fig.data("part", groups[2]);
 }
 
+// The μ axis label and the file-name suffix of a friction measure.
+std::string mu_label(fitting::FrictionMeasure measure) {
+  return measure == fitting::FrictionMeasure::invariant ? "{/Symbol m} = |{/Symbol t}|/P" : "{/Symbol m}_c = |({/Symbol s}_{xy}, {/Symbol s}_{xz})|/P_h";
+}
+std::string file_suffix(fitting::FrictionMeasure measure) {
+  return measure == fitting::FrictionMeasure::invariant ? "" : "_continuum";
+}
+
 }  // namespace
 
 std::string rheology_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,
-                            double disordered_below, double ordered_above, const std::string& folder) {
+                            fitting::FrictionMeasure measure, double disordered_below, double ordered_above,
+                            const std::string& folder) {
   GnuplotFigure fig(1100, 450);
   add_groups(fig, points, disordered_below, ordered_above);
   double I_min = 1.0, I_max = 1e-3;
@@ -139,9 +148,9 @@ std::string rheology_figure(const std::vector<RheologyPoint>& points, const fitt
   std::ostringstream s;
   s.precision(10);
   s << "mu(I, ms, mm, I0) = ms + (mm - ms) * I / (I + I0)\nphi(I, pm, a, b) = pm - a * I**b\n"
-    << "set multiplot layout 1,2\nset logscale x\nset xlabel 'I'\nset key bottom right\nset samples 400\n"
+    << "set multiplot layout 1,2\nset logscale x\nset xlabel 'I'\nset key top left\nset samples 400\n"
     << "set xrange [" << 0.5 * I_min << ":" << 2.0 * I_max << "]\n"
-    << "set ylabel '{/Symbol m}'\nplot $dis using 1:2 with points pt 7 ps 0.5 lc 1 title 'disordered (q_6 < "
+    << "set ylabel '" << mu_label(measure) << "'\nplot $dis using 1:2 with points pt 7 ps 0.5 lc 1 title 'disordered (q_6 < "
     << disordered_below << ")', $ord using 1:2 with points pt 6 ps 0.6 lc 2 title 'ordered (q_6 > " << ordered_above
     << ")', mu(x," << d.mu_s << "," << d.mu_m << "," << d.I0 << ") lc 1 lw 2 title 'fit, disordered', mu(x," << o.mu_s
     << "," << o.mu_m << "," << o.I0 << ") lc 2 lw 2 dt 2 title 'fit, ordered'\n"
@@ -150,11 +159,12 @@ std::string rheology_figure(const std::vector<RheologyPoint>& points, const fitt
     << ") lc 1 lw 2 notitle, phi(x," << o.phi_max << "," << o.a << "," << o.b << ") lc 2 lw 2 dt 2 notitle\n"
     << "unset multiplot\n";
   fig.script(s.str());
-  return fig.render(folder, "rheology_mu_phi_I");
+  return fig.render(folder, "rheology_mu_phi_I" + file_suffix(measure));
 }
 
 std::string parity_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,
-                          double disordered_below, double ordered_above, const std::string& folder) {
+                          fitting::FrictionMeasure measure, double disordered_below, double ordered_above,
+                          const std::string& folder) {
   // Columns per group: measured μ, predicted μ, measured φ, predicted φ.
   const char* names[3] = {"dis", "ord", "part"};
   std::vector<std::vector<double>> groups[3];
@@ -178,7 +188,7 @@ std::string parity_figure(const std::vector<RheologyPoint>& points, const fittin
     text << "[" << lo[c] - pad << ":" << hi[c] + pad << "]";
     return text.str();
   };
-  auto panel = [&](int c, const char* label) {
+  auto panel = [&](int c, const std::string& label) {
     s << "set xrange " << range(c / 2) << "\nset yrange " << range(c / 2) << "\n"
       << "set xlabel '" << label << " (DEM)'\nset ylabel '" << label << "_{th}'\n"
       << "plot $dis using " << c + 1 << ":" << c + 2 << " with points pt 7 ps 0.6 lc 1 title 'disordered', "
@@ -187,11 +197,11 @@ std::string parity_figure(const std::vector<RheologyPoint>& points, const fittin
       << "x lc 0 notitle, 1.1*x lc 0 dt 2 title '±10 %', 0.9*x lc 0 dt 2 notitle\n";
   };
   s << "set multiplot layout 1,2\nset key top left font ',8'\nset size ratio 1\n";
-  panel(0, "{/Symbol m}");
+  panel(0, measure == fitting::FrictionMeasure::invariant ? "{/Symbol m}" : "{/Symbol m}_c");
   panel(2, "{/Symbol f}");
   s << "unset multiplot\n";
   fig.script(s.str());
-  return fig.render(folder, "rheology_parity");
+  return fig.render(folder, "rheology_parity" + file_suffix(measure));
 }
 
 }  // namespace granflow::cli

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/fitting/friction_measure.hpp"
 #include "granflow/fitting/rheology.hpp"
 #include "granflow/io/field_file.hpp"
 #include "granflow/io/profiles_file.hpp"
@@ -30,9 +31,14 @@ std::string run_label(const io::Profiles& profiles);
 
 std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, const std::string& folder);
 std::string cross_section_figure(const ProfileRun& run, const std::string& folder, const std::string& name);
+// The points and the rheology are in one friction measure (fitting/friction_measure.hpp): it names
+// the axis (μ = |τ|/P or μ_c = |(σxy, σxz)|/P_h) and the file (rheology_mu_phi_I[_continuum],
+// rheology_parity[_continuum]).
 std::string rheology_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,
-                            double disordered_below, double ordered_above, const std::string& folder);
+                            fitting::FrictionMeasure measure, double disordered_below, double ordered_above,
+                            const std::string& folder);
 std::string parity_figure(const std::vector<RheologyPoint>& points, const fitting::Rheology& rheology,
-                          double disordered_below, double ordered_above, const std::string& folder);
+                          fitting::FrictionMeasure measure, double disordered_below, double ordered_above,
+                          const std::string& folder);
 
 }  // namespace granflow::cli

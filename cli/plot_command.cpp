@@ -87,8 +87,8 @@ void add_plot_command(CLI::App& app, const Invocation&) {
     }
     std::vector<RheologyPoint> points;
     for (const fitting::FitBin& b : fitting::select_bins(bins, rules).flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
-    std::cout << rheology_figure(points, r.rheology, o->disordered_below, o->ordered_above, o->folder) << "\n"
-              << parity_figure(points, r.rheology, o->disordered_below, o->ordered_above, o->folder) << "\n";
+    std::cout << rheology_figure(points, r.rheology, r.measure, o->disordered_below, o->ordered_above, o->folder) << "\n"
+              << parity_figure(points, r.rheology, r.measure, o->disordered_below, o->ordered_above, o->folder) << "\n";
   });
 }
 

@@ -103,7 +103,8 @@ TEST(Demo, RunsThePipelineAndWritesTheFigures) {
   const std::string& output = r.output;
   EXPECT_THAT(output, HasSubstr("the paper's Table I"));
   EXPECT_THAT(output, HasSubstr("vx L2"));
-  for (const char* name : {"centreline_profiles.png", "rheology_mu_phi_I.png", "rheology_parity.png"})
+  for (const char* name : {"centreline_profiles.png", "rheology_mu_phi_I.png", "rheology_parity.png",
+                           "rheology_mu_phi_I_continuum.png", "rheology_parity_continuum.png"})
     EXPECT_TRUE(std::filesystem::exists(dir.file("granflow-demo/") + name)) << name;
 }
 
