@@ -18,6 +18,13 @@ ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::Rhe
   run.prediction = continuum::predict(scene, rheology.rheology, q6);
   run.report = continuum::compare_with_dem(profiles, run.prediction.field);
 
+  const Eigen::VectorXd& sets = profiles.set_flow_rate;
+  if (sets.size() >= 2) {
+    const double n = double(sets.size()), mean = sets.mean();
+    const double variance = (sets.array() - mean).square().sum() / (n - 1.0);
+    run.flow_rate_dem_error = std::sqrt(variance / n) / mean;
+  }
+
   fitting::WallBins wall;
   wall.add(profiles, source);
   if (!wall.wall_stress.empty()) run.dem_wall_friction = fitting::wall_friction_ratio(wall).value * mu_pw;
@@ -43,6 +50,7 @@ nlohmann::json validation_json(const ValidationRun& run) {
   return {{"continuum_wall_friction", run.wall_friction},
           {"dem_wall_friction", number_or_null(run.dem_wall_friction)},
           {"flow_rate_wall_error", number_or_null(run.flow_rate_wall_error)},
+          {"flow_rate_dem_error", number_or_null(run.flow_rate_dem_error)},
           {"vx_rel_l2", r.vx_rel_l2},
           {"centreline_rel_l2", r.centreline_rel_l2},
           {"flow_rate_rel_error", r.flow_rate_rel_error},
@@ -58,9 +66,9 @@ nlohmann::json validation_json(const ValidationRun& run) {
 
 void print_validation_table(const std::vector<std::pair<std::string, ValidationRun>>& runs) {
   // mu_w: the continuum's wall friction; DEM: the profile's own τw/P_h; ±Q(mu_w): the flow-rate
-  // error's standard error from the wall ratio's.
-  std::printf("%-44s %6s %6s %9s %9s %9s %8s %9s %9s %9s %7s %7s\n", "profiles", "mu_w", "DEM", "vx L2", "centre L2",
-              "Q error", "±Q(mu_w)", "phi L2", "Q DEM", "Q cont.", "bed DEM", "bed c.");
+  // error's standard error from the wall ratio's; ±Q(sets): the DEM flow rate's over its sets.
+  std::printf("%-44s %6s %6s %9s %9s %9s %8s %8s %9s %9s %9s %7s %7s\n", "profiles", "mu_w", "DEM", "vx L2", "centre L2",
+              "Q error", "±Q(mu_w)", "±Q(sets)", "phi L2", "Q DEM", "Q cont.", "bed DEM", "bed c.");
   auto cell = [](double v, const char* format) {
     char text[32];
     if (std::isfinite(v)) std::snprintf(text, sizeof text, format, v);
@@ -69,10 +77,11 @@ void print_validation_table(const std::vector<std::pair<std::string, ValidationR
   };
   for (const auto& [name, run] : runs) {
     const continuum::ValidationReport& r = run.report;
-    std::printf("%-44s %6.3g %6s %8.1f%% %8.1f%% %+8.1f%% %8s %8.1f%% %9.4g %9.4g %7.2f %7.2f\n", name.c_str(),
+    std::printf("%-44s %6.3g %6s %8.1f%% %8.1f%% %+8.1f%% %8s %8s %8.1f%% %9.4g %9.4g %7.2f %7.2f\n", name.c_str(),
                 run.wall_friction, cell(run.dem_wall_friction, "%.3g").c_str(), 100 * r.vx_rel_l2,
                 100 * r.centreline_rel_l2, 100 * r.flow_rate_rel_error,
-                cell(100 * run.flow_rate_wall_error, "%.1f%%").c_str(), 100 * r.phi_rel_l2, r.flow_rate_dem,
+                cell(100 * run.flow_rate_wall_error, "%.1f%%").c_str(),
+                cell(100 * run.flow_rate_dem_error, "%.1f%%").c_str(), 100 * r.phi_rel_l2, r.flow_rate_dem,
                 r.flow_rate_continuum, r.fixed_bed_dem, r.fixed_bed_continuum);
   }
 }

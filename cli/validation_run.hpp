@@ -20,6 +20,9 @@ struct ValidationRun {
   // The flow-rate error's standard error from the wall ratio's: ½ |Q(r − σr) − Q(r + σr)| / Q_DEM
   // (NaN when the file has no wall ratio with an error, or the walls do not slide).
   double flow_rate_wall_error = NAN;
+  // The DEM flow rate's own standard error over its sets, relative: s(Q_set) / (√n Q̄_set)
+  // (NaN with fewer than two sets) — how well the DEM itself knows the number compared with.
+  double flow_rate_dem_error = NAN;
   continuum::Prediction prediction;
   continuum::ValidationReport report;
 };

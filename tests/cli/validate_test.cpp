@@ -4,12 +4,14 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "../io/test_files.hpp"
+#include "granflow/io/profiles_file.hpp"
 #include "run_granflow.hpp"
 
 namespace {
@@ -34,6 +36,21 @@ TEST(Validate, JsonHasTheContractsMeasures) {
   EXPECT_GT(j["vx_rel_l2"].get<double>(), 0.0);
   EXPECT_LT(j["vx_rel_l2"].get<double>(), 1.0);
   EXPECT_GT(j["flowing_bins"].get<int>(), 50);
+  // A file written before the sets' flow rates were kept has no DEM flow-rate error.
+  EXPECT_TRUE(j["flow_rate_dem_error"].is_null());
+}
+
+// The DEM's own flow-rate error is the standard error of the mean over the file's sets.
+TEST(Validate, DemFlowRateErrorIsTheStandardErrorOverTheSets) {
+  const std::string profiles = GRANFLOW_SOURCE_DATA "/profiles/paper_b28_n4500_l10_mupw0.15.h5";
+  Result r = run("validate " + profiles + " --rheology " + kTable1 + " --json", false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Eigen::VectorXd sets = granflow::io::read_profiles(profiles).set_flow_rate;
+  ASSERT_GE(sets.size(), 2);
+  const double mean = sets.mean();
+  const double sd = std::sqrt((sets.array() - mean).square().sum() / double(sets.size() - 1));
+  EXPECT_NEAR(nlohmann::json::parse(r.output)["flow_rate_dem_error"].get<double>(),
+              sd / std::sqrt(double(sets.size())) / mean, 1e-12);
 }
 
 TEST(Validate, MaxErrorFailsWithItsOwnExitCode) {
