@@ -5,7 +5,7 @@
 // stage end; --resume continues from there exactly (with a longer run.max_steady_wait, a run that
 // measured a transient goes back to waiting for the steady state). --snapshots EVERY appends LAMMPS dump frames
 // to PROFILES.h5.snapshots.dump. On a terminal a status line shows the stage, simulated time,
-// particle-steps/s, ETA, kinetic energy and flow rate; otherwise only a summary line is printed.
+// particle-steps/s, ETA, kinetic energy and flow rate; otherwise the same as a line every --log-every.
 //
 // --engine lammps runs the same schedule through LAMMPS (dem/lammps_run.hpp: mpirun -np RANKS lmp)
 // in the work folder PROFILES.h5.lammps/ and coarse-grains its dumps with the same measurement
@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "commands.hpp"
@@ -38,6 +39,7 @@ struct DemOptions {
   bool resume = false;
   double snapshot_every = 0.0;
   double checkpoint_every = 50.0;
+  double log_every = 60.0;  // wall seconds between status lines when stderr is not a terminal
   std::string engine = "native";
   int ranks = 1;
   bool deck_only = false;
@@ -53,13 +55,19 @@ std::string duration_text(double seconds) {
   return text;
 }
 
-// One self-overwriting status line on a terminal; nothing otherwise.
-dem::ProgressCallback terminal_progress() {
-  if (!isatty(STDERR_FILENO)) return {};
-  return [](const dem::Progress& p) {
-    std::fprintf(stderr, "\r%-16s t = %.1f / %.1f  %.3g particle-steps/s  ETA %s  KE %.4g  Q %.4g   ", p.stage.c_str(),
-                 p.time, p.end_time, p.particle_steps_per_second, duration_text(p.eta_seconds).c_str(), p.kinetic_energy,
-                 p.flow_rate);
+// The status of a run: stage, simulated time, rate, ETA of the current stretch, KE and Q. On a
+// terminal one self-overwriting line; otherwise (a log file of a background run) one line every
+// --log-every wall seconds, so that `tail` of the log shows where the run is.
+dem::ProgressCallback progress_reporter(double log_every_seconds) {
+  const bool terminal = isatty(STDERR_FILENO);
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [terminal, last, log_every_seconds](const dem::Progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!terminal && std::chrono::duration<double>(now - *last).count() < log_every_seconds) return;
+    *last = now;
+    std::fprintf(stderr, "%s%-16s t = %.1f / %.1f  %.3g particle-steps/s  ETA %s  KE %.4g  Q %.4g%s",
+                 terminal ? "\r" : "", p.stage.c_str(), p.time, p.end_time, p.particle_steps_per_second,
+                 duration_text(p.eta_seconds).c_str(), p.kinetic_energy, p.flow_rate, terminal ? "   " : "\n");
     std::fflush(stderr);
   };
 }
@@ -105,9 +113,9 @@ void run_lammps(const io::Scene& scene, const DemOptions& options, const Invocat
   run.ranks = options.ranks;
   run.work_folder = folder;
   run.provenance = io::make_provenance(invocation.argc, invocation.argv);
-  run.progress = terminal_progress();
+  run.progress = progress_reporter(options.log_every);
   io::Profiles profiles = dem::run_lammps_profiles(scene, run);
-  if (run.progress) std::fprintf(stderr, "\n");
+  if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   io::write_profiles(options.output_path, profiles);
   print_summary(scene, profiles, options.output_path, "LAMMPS rank");
 }
@@ -132,7 +140,7 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
   run.checkpoint_path = options.output_path + ".checkpoint.h5";
   run.checkpoint_every = options.checkpoint_every;
   run.resume = options.resume;
-  run.progress = terminal_progress();
+  run.progress = progress_reporter(options.log_every);
   run.provenance = io::make_provenance(invocation.argc, invocation.argv);
   const std::string snapshot_path = options.output_path + ".snapshots.dump";
   if (options.snapshot_every > 0.0) {
@@ -151,7 +159,7 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
   }
 
   io::Profiles profiles = dem::run_profiles(scene, run);
-  if (run.progress) std::fprintf(stderr, "\n");
+  if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   io::write_profiles(options.output_path, profiles);
   print_summary(scene, profiles, options.output_path, "thread");
 }
@@ -168,6 +176,9 @@ void add_dem_command(CLI::App& app, const Invocation& invocation) {
   dem->add_option("--snapshots", options->snapshot_every,
                   "Append a particle snapshot (LAMMPS text dump, OUTPUT.snapshots.dump) every this many time units");
   dem->add_option("--checkpoint-every", options->checkpoint_every, "Simulated time between checkpoints")
+      ->capture_default_str();
+  dem->add_option("--log-every", options->log_every,
+                  "Wall seconds between status lines when stderr is not a terminal (a background run's log)")
       ->capture_default_str();
   dem->add_option("--engine", options->engine, "DEM engine: native, or lammps (mpirun -np RANKS lmp)")
       ->check(CLI::IsMember({"native", "lammps"}))

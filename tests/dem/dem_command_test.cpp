@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "../io/test_files.hpp"
 #include "granflow/dem/checkpoint.hpp"
@@ -35,12 +36,31 @@ std::string small_scene(const ::granflow::testing::ScratchFolder& folder) {
   return path;
 }
 
+// A background run's log (stderr not a terminal) gets a status line every --log-every wall seconds
+// — with 0, one per progress report — each naming the stage, the time, the rate and the ETA.
+TEST(DemCommand, LogsStatusLinesWhenNotOnATerminal) {
+  ::granflow::testing::ScratchFolder folder;
+  const std::string scene = small_scene(folder), out = folder.file("out.h5");
+  const Result r = granflow("dem " + scene + " -o " + out + " --threads 1 --log-every 0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::istringstream lines(r.output);
+  std::string line;
+  int status_lines = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("granflow dem: wrote", 0) == 0) continue;
+    ++status_lines;
+    EXPECT_THAT(line, ::testing::MatchesRegex("(settling|transient|measuring set [12]) +t = [0-9.]+ / [0-9.]+ .*"
+                                              "particle-steps/s  ETA [0-9hms]+  KE .*  Q .*"));
+  }
+  EXPECT_GE(status_lines, 3);  // settling, transient and the sets each report at least once
+}
+
 TEST(DemCommand, WritesProfilesWithProvenanceAndResumes) {
   ::granflow::testing::ScratchFolder folder;
   const std::string scene = small_scene(folder), out = folder.file("out.h5");
   const Result r = granflow("dem " + scene + " -o " + out + " --threads 1 --checkpoint-every 0.25 --snapshots 0.5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  // Not a terminal: only the summary line.
+  // Not a terminal, and shorter than --log-every (60 s): only the summary line.
   EXPECT_THAT(r.output, StartsWith("granflow dem: wrote " + out));
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1);
   const io::Profiles p = io::read_profiles(out);
