@@ -9,6 +9,7 @@ add_executable(granflow
   plot_command.cpp
   predict_command.cpp
   profiles_command.cpp
+  status_command.cpp
   validate_command.cpp
   validation_run.cpp)
 target_link_libraries(granflow PRIVATE granflow_dem granflow_fitting granflow_continuum granflow_io CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -18,5 +18,6 @@ void add_validate_command(CLI::App& app, const Invocation& invocation);
 void add_plot_command(CLI::App& app, const Invocation& invocation);
 void add_demo_command(CLI::App& app, const Invocation& invocation);
 void add_profiles_command(CLI::App& app, const Invocation& invocation);
+void add_status_command(CLI::App& app, const Invocation& invocation);
 
 }  // namespace granflow::cli

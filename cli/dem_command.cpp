@@ -20,6 +20,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "duration_text.hpp"
 #include "granflow/dem/checkpoint.hpp"
 #include "granflow/dem/lammps_run.hpp"
 #include "granflow/dem/profile_run.hpp"
@@ -44,16 +45,6 @@ struct DemOptions {
   int ranks = 1;
   bool deck_only = false;
 };
-
-std::string duration_text(double seconds) {
-  if (!(seconds >= 0.0) || std::isinf(seconds)) return "?";
-  const long s = std::lround(seconds);
-  char text[32];
-  if (s >= 3600) std::snprintf(text, sizeof text, "%ldh%02ldm", s / 3600, (s % 3600) / 60);
-  else if (s >= 60) std::snprintf(text, sizeof text, "%ldm%02lds", s / 60, s % 60);
-  else std::snprintf(text, sizeof text, "%lds", s);
-  return text;
-}
 
 // The status of a run: stage, simulated time, rate, ETA of the current stretch, KE and Q. On a
 // terminal one self-overwriting line; otherwise (a log file of a background run) one line every

@@ -261,4 +261,37 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   return p;
 }
 
+RunStatus read_run_status(const std::string& checkpoint_path, const SteadyStateCriterion& criterion) {
+  LoadedCheckpoint loaded = read_checkpoint(checkpoint_path, 1);
+  if (!loaded.scene) throw Error(checkpoint_path + ": checkpoint has no scene (not a granflow dem run?)");
+  const RunState state = RunState::from(loaded.labels, checkpoint_path);
+  io::Hdf5Reader in(checkpoint_path, kCheckpointFormat, kCheckpointVersion);
+  FlowHistory history;
+  history.load(in);
+
+  RunStatus status;
+  status.scene = *loaded.scene;
+  status.stage = state.stage;
+  status.time = loaded.simulation.time();
+  status.steady_time = state.steady_time;
+  status.sets_done = state.next_set;
+  status.wall_seconds = state.wall_seconds;
+  if (state.stage != "settling") status.tilt_time = state.tilt_time;
+  if (state.stage == "transient")
+    status.wait_left = std::max(0.0, state.tilt_time + status.scene.run.settle_time + status.scene.run.max_steady_wait - status.time);
+  SteadyStateCriterion test = criterion;
+  test.window = status.scene.run.steady_window;
+  SteadyStateDetector detector(test);
+  status.max_relative_drift = test.max_relative_drift;
+  const std::size_t n = history.time.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    detector.add({history.time[k], history.kinetic_energy[k], history.flow_velocity[k]});
+    if (history.time[k] <= history.time[n - 1] - test.window) status.flow_velocity_window_ago = history.flow_velocity[k];
+  }
+  if (n > 0) status.flow_velocity = history.flow_velocity[n - 1];
+  status.flow_velocity_drift = detector.flow_velocity_drift();
+  status.kinetic_energy_drift = detector.kinetic_energy_drift();
+  return status;
+}
+
 }  // namespace granflow::dem

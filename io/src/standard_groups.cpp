@@ -22,7 +22,11 @@ void write_scene_group(Hdf5Writer& out, const Scene& scene) {
         },
         value);
   }
-  out.attribute("/scene", "toml", scene.toml.empty() ? scene_to_toml(scene) : scene.toml);
+  // The scene's own file text (with its comments) while it still says what the scene holds; a
+  // scene changed after it was read is written from its values.
+  const std::string values = scene_to_toml(scene);
+  const bool source_current = !scene.toml.empty() && scene_to_toml(parse_scene(scene.toml, scene.source)) == values;
+  out.attribute("/scene", "toml", source_current ? scene.toml : values);
 }
 
 Scene read_scene_group(const Hdf5Reader& in) {

@@ -55,6 +55,22 @@ TEST(DemCommand, LogsStatusLinesWhenNotOnATerminal) {
   EXPECT_GE(status_lines, 3);  // settling, transient and the sets each report at least once
 }
 
+// granflow status reads a finished run's checkpoint: its row names the run, the stage and the sets
+// done; a file that is not a checkpoint is one line naming it.
+TEST(DemCommand, StatusShowsWhereACheckpointedRunIs) {
+  ::granflow::testing::ScratchFolder folder;
+  const std::string scene = small_scene(folder), out = folder.file("out.h5");
+  ASSERT_EQ(granflow("dem " + scene + " -o " + out + " --threads 1").exit_code, 0);
+  const Result r = granflow("status " + out + ".checkpoint.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, ::testing::MatchesRegex("run +stage .*\nout +measuring +[0-9.]+ +[0-9.]+ +2/2 +- +- .*\n"
+                                                "tilt \\+: .*\n"));
+  const Result missing = granflow("status " + folder.file("none.h5"));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.output, StartsWith("granflow: " + folder.file("none.h5")));
+  EXPECT_EQ(std::count(missing.output.begin(), missing.output.end(), '\n'), 1);
+}
+
 TEST(DemCommand, WritesProfilesWithProvenanceAndResumes) {
   ::granflow::testing::ScratchFolder folder;
   const std::string scene = small_scene(folder), out = folder.file("out.h5");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "../io/test_files.hpp"
 #include "granflow/dem/settling.hpp"
@@ -157,6 +158,60 @@ TEST(ProfileRun, AResumedTransientWithALongerWaitWaitsAgainBeforeMeasuring) {
   EXPECT_NEAR(time[time.size() - 1] - tilt, 7.0, 0.2);
   for (Eigen::Index k = 1; k < time.size(); ++k) ASSERT_LE(time[k] - time[k - 1], 0.5 + 1e-9) << "gap at " << time[k];
   EXPECT_FALSE(longer.set_flow_rate == first.set_flow_rate);
+}
+
+// read_run_status reports a checkpoint as the run left it: stage, sets done, the times, the wait
+// left in the transient, and the steady-state test's drifts on the last window of the history —
+// the same numbers the detector computes from that history.
+TEST(ProfileRun, RunStatusReadsTheStageTimesAndDriftsOfACheckpoint) {
+  granflow::testing::ScratchFolder dir;
+  io::Scene scene = small_scene(22.0, 150, 1.0, 2);
+  scene.run.settle_time = 1.0;
+  scene.run.max_steady_wait = 3.0;
+  scene.run.steady_window = 1.0;
+  ProfileRunOptions options;
+  options.steady.max_relative_drift = -1.0;  // never steady
+  options.checkpoint_path = dir.file("run.ckpt.h5");
+  options.checkpoint_every = 0.5;
+  options.progress_interval = 0.0;
+  struct Crash {};
+  double stop = 0.0;
+  options.progress = [&](const Progress& g) {
+    if (g.stage == "transient" && g.time > stop) throw Crash{};
+  };
+  stop = 1e9;
+  const io::Profiles whole = run_profiles(scene, options);  // also writes the final checkpoint
+  const double tilt = whole.measurement.at("tilt_time");
+
+  RunStatus done = read_run_status(options.checkpoint_path);
+  EXPECT_EQ(done.stage, "measuring");
+  EXPECT_EQ(done.sets_done, 2u);
+  EXPECT_EQ(done.tilt_time, tilt);
+  EXPECT_TRUE(std::isnan(done.steady_time));
+  EXPECT_TRUE(std::isnan(done.wait_left));
+  const Eigen::VectorXd& t = whole.history.at("time");
+  const Eigen::VectorXd& v = whole.history.at("flow_velocity");
+  EXPECT_GE(done.time, t[t.size() - 1]);  // the last sample is at most one sample interval before the end
+  EXPECT_LT(done.time, t[t.size() - 1] + scene.run.sample_interval + 1e-9);
+  EXPECT_EQ(done.flow_velocity, v[v.size() - 1]);
+  SteadyStateCriterion criterion;
+  criterion.window = scene.run.steady_window;
+  SteadyStateDetector detector(criterion);
+  for (Eigen::Index k = 0; k < t.size(); ++k)
+    detector.add({t[k], whole.history.at("kinetic_energy")[k], v[k]});
+  EXPECT_EQ(done.flow_velocity_drift, detector.flow_velocity_drift());
+  EXPECT_EQ(done.kinetic_energy_drift, detector.kinetic_energy_drift());
+  EXPECT_TRUE(std::isfinite(done.flow_velocity_window_ago));
+
+  // A run stopped in its transient: the wait left counts from tilt + settle_time.
+  stop = tilt + 2.0;
+  std::filesystem::remove(options.checkpoint_path);
+  EXPECT_THROW(run_profiles(scene, options), Crash);
+  RunStatus waiting = read_run_status(options.checkpoint_path);
+  EXPECT_EQ(waiting.stage, "transient");
+  EXPECT_EQ(waiting.sets_done, 0u);
+  EXPECT_NEAR(waiting.wait_left, tilt + 1.0 + 3.0 - waiting.time, 1e-9);
+  EXPECT_GT(waiting.wait_left, 1.0);
 }
 
 // A run given the settled state (ProfileRunOptions::settled) continues exactly as the run that

@@ -13,6 +13,7 @@
 #include "granflow/io/field_file.hpp"
 #include "granflow/io/profile_fields.hpp"
 #include "granflow/io/profiles_file.hpp"
+#include "granflow/io/scene.hpp"
 #include "test_files.hpp"
 
 namespace granflow::io {
@@ -100,6 +101,21 @@ TEST(ProfilesFile, SceneValuesAreAttributes) {
   EXPECT_EQ(in.read_integer("/scene", "particles.count"), 9000);
   EXPECT_EQ(in.read_string("/scene", "continuum.method"), "auto");
   EXPECT_THAT(in.read_string("/scene", "toml"), HasSubstr("wall_friction = 0.15"));
+}
+
+// The /scene group keeps the scene file's own text (its comments) while that text still holds the
+// scene's values; a scene changed after it was parsed is written from its values, so the file
+// never says two different things.
+TEST(ProfilesFile, SceneTextFollowsAChangedScene) {
+  granflow::testing::ScratchFolder dir;
+  Profiles p = sample_profiles();
+  p.scene = parse_scene("# a comment the file keeps\n[channel]\nwall_friction = 0.15\n", "s.toml");
+  write_profiles(dir.file("same.h5"), p);
+  EXPECT_THAT(Hdf5Reader(dir.file("same.h5"), "profiles", kProfilesFormatVersion).read_string("/scene", "toml"),
+              HasSubstr("# a comment the file keeps"));
+  p.scene.channel.wall_friction = 0.05;
+  write_profiles(dir.file("changed.h5"), p);
+  EXPECT_EQ(read_profiles(dir.file("changed.h5")).scene.channel.wall_friction, 0.05);
 }
 
 std::string read_error(const std::string& path) {

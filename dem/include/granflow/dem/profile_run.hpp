@@ -18,6 +18,7 @@
 // (bit-identical with one thread). A run that measured a transient (step 2 ran out of wait),
 // resumed with a longer max_steady_wait, goes back to step 2 from its last state and drops those
 // sets. Snapshots, when asked for, do not change the run.
+#include <cmath>
 #include <functional>
 #include <string>
 
@@ -48,5 +49,24 @@ struct ProfileRunOptions {
 };
 
 io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& options);
+
+// Where a checkpointed run is (granflow status): its stage and times from the checkpoint's labels,
+// and the steady-state test of steady_state.hpp on the last run.steady_window of its history.
+struct RunStatus {
+  io::Scene scene;
+  std::string stage;            // settling, transient, measuring
+  double time = 0.0;            // simulated
+  double tilt_time = NAN;       // NaN while settling
+  double steady_time = NAN;     // NaN: not reached (yet)
+  std::size_t sets_done = 0;
+  double wait_left = NAN;       // transient: simulated time before the wait runs out
+  double flow_velocity = NAN;   // mass-averaged vx, the last observation
+  double flow_velocity_window_ago = NAN;  // one steady_window earlier (NaN: history shorter)
+  double flow_velocity_drift = NAN, kinetic_energy_drift = NAN;  // ∞: history shorter than the window
+  double max_relative_drift = 0.0;  // the test passes at or below this
+  double wall_seconds = NAN;        // of all sessions so far (NaN: not recorded)
+};
+
+RunStatus read_run_status(const std::string& checkpoint_path, const SteadyStateCriterion& criterion = {});
 
 }  // namespace granflow::dem
