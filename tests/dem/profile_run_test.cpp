@@ -123,18 +123,28 @@ TEST(ProfileRun, AResumedRunEqualsTheUninterruptedOne) {
   EXPECT_TRUE(resumed.set_flow_rate == whole.set_flow_rate);
 }
 
+// A checkpointed two-set run of the small channel that never passes the steady-state test (every
+// wait runs out): settle_time 1, steady_window 1, sets of 1.
+struct NeverSteadyRun {
+  io::Scene scene;
+  ProfileRunOptions options;
+};
+NeverSteadyRun never_steady_run(const granflow::testing::ScratchFolder& dir, double max_steady_wait) {
+  NeverSteadyRun r{small_scene(22.0, 150, 1.0, 2), {}};
+  r.scene.run.settle_time = 1.0;
+  r.scene.run.max_steady_wait = max_steady_wait;
+  r.scene.run.steady_window = 1.0;
+  r.options.steady.max_relative_drift = -1.0;
+  r.options.checkpoint_path = dir.file("run.ckpt.h5");
+  return r;
+}
+
 // A run that measured a transient (its wait ran out), resumed with a scene that waits longer, goes
 // back to the transient from its last state: the measurement starts later, on the continued
 // flow, and the history runs on without a gap; with the same wait it only rewrites its profiles.
 TEST(ProfileRun, AResumedTransientWithALongerWaitWaitsAgainBeforeMeasuring) {
   granflow::testing::ScratchFolder dir;
-  io::Scene scene = small_scene(22.0, 150, 1.0, 2);
-  scene.run.settle_time = 1.0;
-  scene.run.max_steady_wait = 1.0;
-  scene.run.steady_window = 1.0;
-  ProfileRunOptions options;
-  options.steady.max_relative_drift = -1.0;  // never steady: every wait runs out
-  options.checkpoint_path = dir.file("run.ckpt.h5");
+  auto [scene, options] = never_steady_run(dir, 1.0);
   const io::Profiles first = run_profiles(scene, options);
   ASSERT_EQ(first.measurement_notes.at("steady_state"), "not reached");
   const double tilt = first.measurement.at("tilt_time");
@@ -165,13 +175,7 @@ TEST(ProfileRun, AResumedTransientWithALongerWaitWaitsAgainBeforeMeasuring) {
 // the same numbers the detector computes from that history.
 TEST(ProfileRun, RunStatusReadsTheStageTimesAndDriftsOfACheckpoint) {
   granflow::testing::ScratchFolder dir;
-  io::Scene scene = small_scene(22.0, 150, 1.0, 2);
-  scene.run.settle_time = 1.0;
-  scene.run.max_steady_wait = 3.0;
-  scene.run.steady_window = 1.0;
-  ProfileRunOptions options;
-  options.steady.max_relative_drift = -1.0;  // never steady
-  options.checkpoint_path = dir.file("run.ckpt.h5");
+  auto [scene, options] = never_steady_run(dir, 3.0);
   options.checkpoint_every = 0.5;
   options.progress_interval = 0.0;
   struct Crash {};
