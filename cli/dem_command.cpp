@@ -3,7 +3,8 @@
 //
 // Checkpoints go to PROFILES.h5.checkpoint.h5 every --checkpoint-every time units and at every
 // stage end; --resume continues from there exactly (with a longer run.max_steady_wait, a run that
-// measured a transient goes back to waiting for the steady state). --snapshots EVERY appends LAMMPS dump frames
+// measured a transient goes back to waiting for the steady state; before the sets start, their
+// number, length and sample interval may change too). --snapshots EVERY appends LAMMPS dump frames
 // to PROFILES.h5.snapshots.dump. On a terminal a status line shows the stage, simulated time,
 // particle-steps/s, ETA, kinetic energy and flow rate; otherwise the same as a line every --log-every.
 //
@@ -142,11 +143,22 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
     if (!std::filesystem::exists(run.checkpoint_path))
       throw Error(run.checkpoint_path + ": no checkpoint to resume from");
     dem::LoadedCheckpoint loaded = dem::read_checkpoint(run.checkpoint_path, 1);
-    // The scene may wait longer for the steady state than the run it resumes (profile_run.hpp).
-    if (loaded.scene) loaded.scene->run.max_steady_wait = scene.run.max_steady_wait;
+    // What a resumed run may change: the wait for the steady state always (profile_run.hpp), the
+    // averaging windows (run.sets, run.set_time, run.sample_interval) while none has started.
+    const auto stage = loaded.labels.find("stage");
+    const bool measuring = stage != loaded.labels.end() && stage->second == "measuring";
+    if (loaded.scene) {
+      loaded.scene->run.max_steady_wait = scene.run.max_steady_wait;
+      if (!measuring) {
+        loaded.scene->run.sets = scene.run.sets;
+        loaded.scene->run.set_time = scene.run.set_time;
+        loaded.scene->run.sample_interval = scene.run.sample_interval;
+      }
+    }
     if (!loaded.scene || io::scene_to_toml(*loaded.scene) != io::scene_to_toml(scene))
       throw Error(run.checkpoint_path + ": the checkpoint is of a different scene than " + options.scene_path +
-                  " (only run.max_steady_wait may change)");
+                  (measuring ? " (only run.max_steady_wait may change once the sets have started)"
+                             : " (only run.max_steady_wait, run.sets, run.set_time and run.sample_interval may change)"));
   }
 
   io::Profiles profiles = dem::run_profiles(scene, run);

@@ -8,12 +8,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "../io/test_files.hpp"
 #include "granflow/dem/checkpoint.hpp"
+#include "granflow/dem/profile_run.hpp"
 #include "granflow/io/hdf5_file.hpp"
 #include "granflow/io/profiles_file.hpp"
+#include "granflow/io/scene.hpp"
 #include "granflow/io/standard_groups.hpp"
 #include "../cli/run_granflow.hpp"
 
@@ -69,6 +72,50 @@ TEST(DemCommand, StatusShowsWhereACheckpointedRunIs) {
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_THAT(missing.output, StartsWith("granflow: " + folder.file("none.h5")));
   EXPECT_EQ(std::count(missing.output.begin(), missing.output.end(), '\n'), 1);
+}
+
+// A run stopped before its sets may resume with other sets (number, length): the profiles have the
+// new ones. Once the sets have started only the wait may change; another law is refused.
+TEST(DemCommand, ResumeBeforeTheSetsMayChangeThem) {
+  ::granflow::testing::ScratchFolder folder;
+  const std::string scene_path = small_scene(folder), out = folder.file("out.h5");
+  {
+    // The run dies in its transient, leaving a checkpoint there.
+    ProfileRunOptions options;
+    options.checkpoint_path = out + ".checkpoint.h5";
+    options.checkpoint_every = 0.25;
+    options.progress_interval = 0.0;
+    struct Crash {};
+    options.progress = [](const Progress& g) {
+      if (g.stage == "transient") throw Crash{};
+    };
+    EXPECT_THROW(run_profiles(io::read_scene_file(scene_path), options), Crash);
+  }
+  std::string text;
+  {
+    std::ifstream in(scene_path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string longer_sets = folder.file("longer_sets.toml");
+  std::string changed = text;
+  changed.replace(changed.find("sets = 2"), 8, "sets = 3");
+  changed.replace(changed.find("set_time = 0.5"), 14, "set_time = 0.3");
+  std::ofstream(longer_sets) << changed;
+  const Result r = granflow("dem " + longer_sets + " -o " + out + " --threads 1 --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const io::Profiles p = io::read_profiles(out);
+  EXPECT_EQ(p.scene.run.sets, 3);
+  EXPECT_EQ(p.set_flow_rate.size(), 3);
+  EXPECT_DOUBLE_EQ(p.measurement.at("set_time"), 0.3);
+
+  // Now measured: the sets are fixed, and the law never changes.
+  const Result fixed = granflow("dem " + scene_path + " -o " + out + " --threads 1 --resume");
+  EXPECT_EQ(fixed.exit_code, 1);
+  EXPECT_THAT(fixed.output, HasSubstr("only run.max_steady_wait may change once the sets have started"));
+  std::string other_law = changed;
+  other_law.replace(other_law.find("count = 120"), 11, "count = 121");
+  std::ofstream(folder.file("other.toml")) << other_law;
+  EXPECT_EQ(granflow("dem " + folder.file("other.toml") + " -o " + out + " --threads 1 --resume").exit_code, 1);
 }
 
 TEST(DemCommand, WritesProfilesWithProvenanceAndResumes) {
