@@ -11,17 +11,11 @@
 
 #include "commands.hpp"
 #include "duration_text.hpp"
+#include "table_cell.hpp"
 #include "granflow/dem/profile_run.hpp"
 
 namespace granflow::cli {
 namespace {
-
-std::string number_or_dash(double v, const char* format) {
-  if (!std::isfinite(v)) return "-";
-  char text[32];
-  std::snprintf(text, sizeof text, format, v);
-  return text;
-}
 
 void print_status(const std::vector<std::string>& paths) {
   std::vector<dem::RunStatus> runs;  // all read first: a bad file is the only line printed
@@ -36,16 +30,16 @@ void print_status(const std::vector<std::string>& paths) {
       name.resize(name.size() - suffix.size());
     const std::string sets = std::to_string(s.sets_done) + "/" + std::to_string(s.scene.run.sets);
     std::printf("%-44s %-10s %8.1f %8s %5s %9s %9s %8s %8s %7s %7s %8s\n", name.c_str(), s.stage.c_str(), s.time,
-                number_or_dash(s.time - s.tilt_time, "%.1f").c_str(), sets.c_str(),
-                number_or_dash(s.steady_time - s.tilt_time, "%.1f").c_str(), number_or_dash(s.wait_left, "%.1f").c_str(),
-                number_or_dash(s.flow_velocity, "%.3g").c_str(), number_or_dash(s.flow_velocity_window_ago, "%.3g").c_str(),
-                number_or_dash(100 * s.flow_velocity_drift, "%.1f%%").c_str(),
-                number_or_dash(100 * s.kinetic_energy_drift, "%.1f%%").c_str(), duration_text(s.wall_seconds).c_str());
+                table_cell(s.time - s.tilt_time, "%.1f").c_str(), sets.c_str(),
+                table_cell(s.steady_time - s.tilt_time, "%.1f").c_str(), table_cell(s.wait_left, "%.1f").c_str(),
+                table_cell(s.flow_velocity, "%.3g").c_str(), table_cell(s.flow_velocity_window_ago, "%.3g").c_str(),
+                table_cell(100 * s.flow_velocity_drift, "%.1f%%").c_str(),
+                table_cell(100 * s.kinetic_energy_drift, "%.1f%%").c_str(), duration_text(s.wall_seconds).c_str());
   }
-  if (!paths.empty())
+  if (!runs.empty())
     std::printf("tilt +: time since the tilt; vx -W: one steady-state window (run.steady_window) earlier; the "
                 "steady-state test passes when both drifts are at most %.0f%%\n",
-                100 * dem::SteadyStateCriterion{}.max_relative_drift);
+                100 * runs.front().max_relative_drift);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "granflow/fitting/wall_friction.hpp"
+#include "table_cell.hpp"
 
 namespace granflow::cli {
 
@@ -69,19 +70,13 @@ void print_validation_table(const std::vector<std::pair<std::string, ValidationR
   // error's standard error from the wall ratio's; ±Q(sets): the DEM flow rate's over its sets.
   std::printf("%-44s %6s %6s %9s %9s %9s %8s %8s %9s %9s %9s %7s %7s\n", "profiles", "mu_w", "DEM", "vx L2", "centre L2",
               "Q error", "±Q(mu_w)", "±Q(sets)", "phi L2", "Q DEM", "Q cont.", "bed DEM", "bed c.");
-  auto cell = [](double v, const char* format) {
-    char text[32];
-    if (std::isfinite(v)) std::snprintf(text, sizeof text, format, v);
-    else std::snprintf(text, sizeof text, "-");
-    return std::string(text);
-  };
   for (const auto& [name, run] : runs) {
     const continuum::ValidationReport& r = run.report;
     std::printf("%-44s %6.3g %6s %8.1f%% %8.1f%% %+8.1f%% %8s %8s %8.1f%% %9.4g %9.4g %7.2f %7.2f\n", name.c_str(),
-                run.wall_friction, cell(run.dem_wall_friction, "%.3g").c_str(), 100 * r.vx_rel_l2,
+                run.wall_friction, table_cell(run.dem_wall_friction, "%.3g").c_str(), 100 * r.vx_rel_l2,
                 100 * r.centreline_rel_l2, 100 * r.flow_rate_rel_error,
-                cell(100 * run.flow_rate_wall_error, "%.1f%%").c_str(),
-                cell(100 * run.flow_rate_dem_error, "%.1f%%").c_str(), 100 * r.phi_rel_l2, r.flow_rate_dem,
+                table_cell(100 * run.flow_rate_wall_error, "%.1f%%").c_str(),
+                table_cell(100 * run.flow_rate_dem_error, "%.1f%%").c_str(), 100 * r.phi_rel_l2, r.flow_rate_dem,
                 r.flow_rate_continuum, r.fixed_bed_dem, r.fixed_bed_continuum);
   }
 }
