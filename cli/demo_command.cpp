@@ -167,12 +167,17 @@ void run_demo() {
                 continuum.rheology.wall_friction_ratio->n_bins);
 
   // 3. Predict each profile's scene and compare.
-  auto validate_all = [&](const char* title, const fitting::RheologyFile& rheology) {
+  auto validate_each = [](const char* title, const std::vector<io::Profiles>& profiles,
+                          const std::vector<fs::path>& files, const fitting::RheologyFile& rheology) {
     std::printf("\n%s\n", title);
     std::vector<std::pair<std::string, ValidationRun>> v;
-    for (std::size_t r = 0; r < runs.size(); ++r) v.emplace_back(paths[r].stem().string(), validate_profiles(runs[r], rheology, paths[r].string()));
+    for (std::size_t r = 0; r < profiles.size(); ++r)
+      v.emplace_back(files[r].stem().string(), validate_profiles(profiles[r], rheology, files[r].string()));
     print_validation_table(v);
     return v;
+  };
+  auto validate_all = [&](const char* title, const fitting::RheologyFile& rheology) {
+    return validate_each(title, runs, paths, rheology);
   };
   const auto validations =
       validate_all("validation: each shipped scene predicted with the continuum-measure fit and its own q6 map",
@@ -180,11 +185,10 @@ void run_demo() {
   // Scenes no fit has seen (data/profiles/validation): the out-of-sample check.
   const std::vector<fs::path> held_out = profiles_in(data / "profiles/validation");
   if (!held_out.empty()) {
-    std::printf("\nvalidation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit\n");
-    std::vector<std::pair<std::string, ValidationRun>> v;
-    for (const fs::path& p : held_out)
-      v.emplace_back(p.stem().string(), validate_profiles(io::read_profiles(p.string()), continuum.rheology, p.string()));
-    print_validation_table(v);
+    std::vector<io::Profiles> held_out_runs;
+    for (const fs::path& p : held_out) held_out_runs.push_back(io::read_profiles(p.string()));
+    validate_each("validation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit",
+                  held_out_runs, held_out, continuum.rheology);
   }
   // Leave-one-out: each steady profile predicted by the continuum fit to all the other ones — how
   // well one global rheology and wall ratio carry to a scene they were not fitted to.
