@@ -139,28 +139,6 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
     run.snapshot_every = options.snapshot_every;
     run.snapshot = [snapshot_path](const dem::Simulation& s) { dem::append_snapshot(snapshot_path, s); };
   }
-  if (options.resume) {
-    if (!std::filesystem::exists(run.checkpoint_path))
-      throw Error(run.checkpoint_path + ": no checkpoint to resume from");
-    dem::LoadedCheckpoint loaded = dem::read_checkpoint(run.checkpoint_path, 1);
-    // What a resumed run may change: the wait for the steady state always (profile_run.hpp), the
-    // averaging windows (run.sets, run.set_time, run.sample_interval) while none has started.
-    const auto stage = loaded.labels.find("stage");
-    const bool measuring = stage != loaded.labels.end() && stage->second == "measuring";
-    if (loaded.scene) {
-      loaded.scene->run.max_steady_wait = scene.run.max_steady_wait;
-      if (!measuring) {
-        loaded.scene->run.sets = scene.run.sets;
-        loaded.scene->run.set_time = scene.run.set_time;
-        loaded.scene->run.sample_interval = scene.run.sample_interval;
-      }
-    }
-    if (!loaded.scene || io::scene_to_toml(*loaded.scene) != io::scene_to_toml(scene))
-      throw Error(run.checkpoint_path + ": the checkpoint is of a different scene than " + options.scene_path +
-                  (measuring ? " (only run.max_steady_wait may change once the sets have started)"
-                             : " (only run.max_steady_wait, run.sets, run.set_time and run.sample_interval may change)"));
-  }
-
   io::Profiles profiles = dem::run_profiles(scene, run);
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   io::write_profiles(options.output_path, profiles);

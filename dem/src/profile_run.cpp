@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <optional>
+#include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -80,6 +81,26 @@ struct RunState {
 };
 
 // Mass-averaged downslope velocity Σ m vx / Σ m and kinetic energy per particle.
+// What a resumed run may change (profile_run.hpp): the wait for the steady state always, the
+// averaging windows (run.sets, run.set_time, run.sample_interval) while no set has started.
+void require_resumable(const std::optional<io::Scene>& checkpointed, const std::string& stage,
+                       const io::Scene& scene, const std::string& path) {
+  const bool measuring = stage == "measuring";
+  std::optional<io::Scene> allowed = checkpointed;
+  if (allowed) {
+    allowed->run.max_steady_wait = scene.run.max_steady_wait;
+    if (!measuring) {
+      allowed->run.sets = scene.run.sets;
+      allowed->run.set_time = scene.run.set_time;
+      allowed->run.sample_interval = scene.run.sample_interval;
+    }
+  }
+  if (!allowed || io::scene_to_toml(*allowed) != io::scene_to_toml(scene))
+    throw Error(path + ": the checkpoint is of a different scene" +
+                (measuring ? " (only run.max_steady_wait may change once the sets have started)"
+                           : " (only run.max_steady_wait, run.sets, run.set_time and run.sample_interval may change)"));
+}
+
 FlowObservation observe(const Simulation& sim) {
   const ParticleState& s = sim.particles();
   double m = 0.0, p = 0.0;
@@ -104,9 +125,12 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
 
   if (options.resume) {
     if (options.checkpoint_path.empty()) throw Error("dem: --resume needs a checkpoint path");
+    if (!std::filesystem::exists(options.checkpoint_path))
+      throw Error(options.checkpoint_path + ": no checkpoint to resume from");
     LoadedCheckpoint loaded = read_checkpoint(options.checkpoint_path, options.threads);
-    sim.emplace(std::move(loaded.simulation));
     state = RunState::from(loaded.labels, options.checkpoint_path);
+    require_resumable(loaded.scene, state.stage, scene, options.checkpoint_path);
+    sim.emplace(std::move(loaded.simulation));
     io::Hdf5Reader in(options.checkpoint_path, kCheckpointFormat, kCheckpointVersion);
     history.load(in);
     // A run whose wait ran out before the steady state, resumed with a scene that waits longer

@@ -170,6 +170,35 @@ TEST(ProfileRun, AResumedTransientWithALongerWaitWaitsAgainBeforeMeasuring) {
   EXPECT_FALSE(longer.set_flow_rate == first.set_flow_rate);
 }
 
+// The resume rule belongs to the run, not to the command line: once the sets have started only the
+// wait may change; another law, or more sets, is refused with the message naming what may change;
+// a missing checkpoint is named.
+TEST(ProfileRun, AResumedRunRefusesAnotherScene) {
+  granflow::testing::ScratchFolder dir;
+  auto [scene, options] = never_steady_run(dir, 1.0);
+  options.resume = true;
+  try {
+    run_profiles(scene, options);
+    FAIL() << "resumed without a checkpoint";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), options.checkpoint_path + ": no checkpoint to resume from");
+  }
+  options.resume = false;
+  run_profiles(scene, options);  // finished: stage "measuring", all sets done
+  options.resume = true;
+  const std::string only_wait = " (only run.max_steady_wait may change once the sets have started)";
+  for (auto change : {+[](io::Scene& s) { s.channel.wall_friction = 0.1; }, +[](io::Scene& s) { s.run.sets = 3; }}) {
+    io::Scene other = scene;
+    change(other);
+    try {
+      run_profiles(other, options);
+      FAIL() << "resumed with another scene";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), options.checkpoint_path + ": the checkpoint is of a different scene" + only_wait);
+    }
+  }
+}
+
 // read_run_status reports a checkpoint as the run left it: stage, sets done, the times, the wait
 // left in the transient, and the steady-state test's drifts on the last window of the history —
 // the same numbers the detector computes from that history.

@@ -17,7 +17,9 @@
 // checkpoint_every of simulated time and at every stage end; a resumed run continues exactly
 // (bit-identical with one thread). A run that measured a transient (step 2 ran out of wait),
 // resumed with a longer max_steady_wait, goes back to step 2 from its last state and drops those
-// sets. Snapshots, when asked for, do not change the run.
+// sets. A resumed run may change only run.max_steady_wait and, before its first set starts,
+// run.sets, run.set_time and run.sample_interval; any other change of the scene is refused.
+// Snapshots, when asked for, do not change the run.
 #include <cmath>
 #include <functional>
 #include <string>
