@@ -79,12 +79,14 @@ void solve_level(MomentumBalance& problem, Eigen::VectorXd& u, const Continuatio
 }
 
 ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::VectorXd& u,
-                                           const ContinuationOptions& options) {
+                                           const ContinuationOptions& options,
+                                           std::unique_ptr<KinsolSteadySolver>* newton) {
+  std::unique_ptr<KinsolSteadySolver> own;
+  std::unique_ptr<KinsolSteadySolver>& solver = newton ? *newton : own;
   ContinuationResult result;
   const double target = options.regularisation > 0.0 ? options.regularisation : options.epsilon_min;
   double epsilon = std::max(options.epsilon_start, target);
   double previous_q = 0.0;
-  std::unique_ptr<KinsolSteadySolver> newton;
   for (int level = 0;; ++level) {
     problem.set_regularisation(epsilon, epsilon * problem.spec().d);  // δ = ε d
     if (options.method == "cvode" && level >= 2) {
@@ -94,7 +96,7 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
       Eigen::VectorXd u_kept = u, phi_kept = problem.phi();
       const double epsilon_kept = result.epsilon;
       try {
-        solve_level(problem, u, options, result.stats, &newton);
+        solve_level(problem, u, options, result.stats, &solver);
       } catch (const Error& e) {
         if (e.kind() != ErrorKind::no_solution) throw;
         u = u_kept;
@@ -104,7 +106,7 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
         break;
       }
     } else {
-      solve_level(problem, u, options, result.stats, &newton);
+      solve_level(problem, u, options, result.stats, &solver);
     }
     ++result.stats.continuation_steps;
     double q = solid_flow_rate(problem, u);

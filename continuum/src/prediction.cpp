@@ -214,7 +214,10 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
     result.outcome = Outcome::static_bed;
   } else {
     reduced.set_phi(phi);
-    ContinuationResult cr = solve_with_continuation(reduced, u, copt);
+    // The height iteration rebuilds `reduced` in place on the same grid and walls, hence with the
+    // same Jacobian pattern: one KINSOL set-up (and KLU analysis) serves every solve.
+    std::unique_ptr<KinsolSteadySolver> newton;
+    ContinuationResult cr = solve_with_continuation(reduced, u, copt, &newton);
     // Mass balance: H ← H V_particles / (Lx ∫∫ φ), re-solved at the final regularisation.
     for (int iteration = 0; height_from_count; ++iteration) {
       double v = full_width_volume(reduced, p.width);
@@ -229,7 +232,7 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
       reduced = build_reduced(result.reduction, p, scene, H, full_laws);
       reduced.set_phi(phi_kept);
       reduced.set_regularisation(cr.epsilon, cr.epsilon * p.d);
-      solve_level(reduced, u, copt, cr.stats);
+      solve_level(reduced, u, copt, cr.stats, &newton);
     }
     result.stats = cr.stats;
     result.regularisation = cr.epsilon;

@@ -50,6 +50,48 @@ struct Vector {
   double* data() const { return N_VGetArrayPointer(v); }
 };
 
+// KLU that keeps its analysis across solver calls. KINSOL (and CVODE) initialise their linear
+// solver at every KINSol/CVodeInit call, and SUNDIALS' KLU then orders (AMD) and factors from
+// scratch with partial pivoting. The Jacobian's pattern never changes here, so only the first
+// initialisation is passed on: later setups refactor with the kept ordering and pivots, and KLU
+// factors afresh by itself when its reciprocal-condition estimate falls below ε^(2/3).
+struct KeptAnalysisKlu {
+  SUNLinearSolver klu;
+  bool initialised = false;
+
+  static KeptAnalysisKlu& of(SUNLinearSolver S) { return *static_cast<KeptAnalysisKlu*>(S->content); }
+  static SUNLinearSolver create(N_Vector y, SUNMatrix A, SUNContext ctx) {
+    SUNLinearSolver klu = check_pointer(SUNLinSol_KLU(y, A, ctx), "SUNLinSol_KLU");
+    check_flag(SUNLinSol_KLUSetOrdering(klu, 0), "SUNLinSol_KLUSetOrdering");  // AMD: least fill on the grid
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) SUNLinSolFree(klu);
+    check_pointer(S, "SUNLinSolNewEmpty");
+    S->content = new KeptAnalysisKlu{klu};
+    S->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+    S->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+    S->ops->initialize = [](SUNLinearSolver S) {
+      KeptAnalysisKlu& k = of(S);
+      if (k.initialised) return int(SUNLS_SUCCESS);
+      k.initialised = true;
+      return SUNLinSolInitialize(k.klu);
+    };
+    S->ops->setup = [](SUNLinearSolver S, SUNMatrix A) { return SUNLinSolSetup(of(S).klu, A); };
+    S->ops->solve = [](SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
+      return SUNLinSolSolve(of(S).klu, A, x, b, tol);
+    };
+    S->ops->lastflag = [](SUNLinearSolver S) { return SUNLinSolLastFlag(of(S).klu); };
+    S->ops->free = [](SUNLinearSolver S) {
+      if (!S) return int(SUNLS_SUCCESS);
+      SUNLinSolFree(of(S).klu);
+      delete &of(S);
+      S->content = nullptr;
+      SUNLinSolFreeEmpty(S);
+      return int(SUNLS_SUCCESS);
+    };
+    return S;
+  }
+};
+
 // The Jacobian matrix and its linear solver: banded LU when the bandwidth is small, KLU otherwise.
 // For KLU the compressed-sparse-column pattern is built once: jacobian() emits its entries in a
 // fixed order, so entry i always lands in value slot[i] and a fill is a zero and one pass.
@@ -86,7 +128,7 @@ struct JacobianSystem {
     slot.resize(entries.size());
     for (std::size_t i = 0; i < entries.size(); ++i)
       slot[i] = std::lower_bound(pattern.begin(), pattern.end(), entries[i]) - pattern.begin();
-    solver = check_pointer(SUNLinSol_KLU(y, A, ctx), "SUNLinSol_KLU");
+    solver = KeptAnalysisKlu::create(y, A, ctx);
   }
   ~JacobianSystem() {
     if (solver) SUNLinSolFree(solver);

@@ -39,11 +39,14 @@ double solid_flow_rate(const MomentumBalance& problem, const Eigen::VectorXd& u)
 
 // u in: the initial guess; out: the solution. problem's φ and regularisation are left at the
 // final state. Throws granflow::Error(no_solution) if no solver reaches a steady state.
+// A KINSOL set-up for the problem (its Jacobian pattern and KLU analysis) may be passed in to be
+// reused, and is created if null; a problem rebuilt in place on the same grid may reuse it.
 ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::VectorXd& u,
-                                           const ContinuationOptions& options);
+                                           const ContinuationOptions& options,
+                                           std::unique_ptr<KinsolSteadySolver>* newton = nullptr);
 
-// One level: the steady state at the problem's current ε with φ(I) converged. A KINSOL set-up
-// for the problem may be passed in to be reused (and is created if null).
+// One level: the steady state at the problem's current ε with φ(I) converged (the KINSOL set-up
+// as above).
 void solve_level(MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
                  SolverStats& stats, std::unique_ptr<KinsolSteadySolver>* newton = nullptr);
 
