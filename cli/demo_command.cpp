@@ -8,7 +8,7 @@
 //      the continuum fit, the invariant fit and Table I — and, with the continuum fit, the held-out
 //      scenes of data/profiles/validation that no fit has seen, and each steady profile with the
 //      fit to the others (leave-one-out);
-//   4. draw the paper's figures into ./granflow-demo and say where.
+//   4. draw the paper's figures and the runs' flow histories into ./granflow-demo and say where.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -184,9 +184,9 @@ void run_demo() {
                    continuum.rheology);
   // Scenes no fit has seen (data/profiles/validation): the out-of-sample check.
   const std::vector<fs::path> held_out = profiles_in(data / "profiles/validation");
+  std::vector<io::Profiles> held_out_runs;
+  for (const fs::path& p : held_out) held_out_runs.push_back(io::read_profiles(p.string()));
   if (!held_out.empty()) {
-    std::vector<io::Profiles> held_out_runs;
-    for (const fs::path& p : held_out) held_out_runs.push_back(io::read_profiles(p.string()));
     validate_each("validation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit",
                   held_out_runs, held_out, continuum.rheology);
   }
@@ -228,6 +228,12 @@ void run_demo() {
   }
   for (std::size_t r = 0; r < runs.size(); ++r)
     figures.push_back(cross_section_figure(series[r], out.string(), "cross_section_" + paths[r].stem().string()));
+  // The flow histories of the shipped runs that kept one: steady when, and averaged over what.
+  std::vector<HistoryRun> histories;
+  for (const auto* set : {&runs, &held_out_runs})
+    for (const io::Profiles& p : *set)
+      if (HistoryRun h = history_run(p); !h.time.empty()) histories.push_back(std::move(h));
+  if (!histories.empty()) figures.push_back(history_figure(histories, out.string()));
   std::printf("\nfigures (PNG, with their gnuplot scripts) in %s:\n", out.c_str());
   for (const auto& f : figures) std::printf("  %s\n", fs::path(f).filename().c_str());
 }

@@ -32,11 +32,65 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
-std::string run_label(const io::Profiles& p) {
+std::string run_label(const io::Scene& scene) {
   std::ostringstream s;
-  s << "{/Symbol m}_{pw} = " << p.scene.channel.wall_friction << ", N = " << p.scene.particles.count
-    << ", {/Symbol b} = " << p.scene.channel.inclination_deg;
+  s << "{/Symbol m}_{pw} = " << scene.channel.wall_friction << ", N = " << scene.particles.count
+    << ", {/Symbol b} = " << scene.channel.inclination_deg;
   return s.str();
+}
+std::string run_label(const io::Profiles& p) { return run_label(p.scene); }
+
+HistoryRun history_run(const io::Profiles& p) {
+  HistoryRun h;
+  h.label = run_label(p);
+  auto measured = [&](const char* key) { return p.measurement.count(key) ? p.measurement.at(key) : NAN; };
+  const double tilt = measured("tilt_time");
+  if (!p.history.count("time") || !std::isfinite(tilt)) return h;
+  h.time = to_vector(p.history.at("time"));
+  h.kinetic_energy = to_vector(p.history.at("kinetic_energy"));
+  h.flow_velocity = to_vector(p.history.at("flow_velocity"));
+  for (double& t : h.time) t -= tilt;
+  const double steady = measured("steady_state_time");  // after the tilt; −1: not reached
+  h.steady_time = steady >= 0.0 ? steady : NAN;
+  h.measured_from = measured("measurement_start") - tilt;
+  h.measured_to = h.measured_from + double(p.scene.run.sets) * p.scene.run.set_time;
+  return h;
+}
+
+std::string history_figure(const std::vector<HistoryRun>& runs, const std::string& folder) {
+  GnuplotFigure fig(1300, 720);
+  std::ostringstream plot[2];
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const HistoryRun& h = runs[r];
+    const std::string id = "run" + std::to_string(r), colour = " lc " + std::to_string(r + 1);
+    fig.data(id, {h.time, h.flow_velocity, h.kinetic_energy});
+    std::vector<std::vector<double>> sets(3), steady(3);
+    auto add_row = [&](std::vector<std::vector<double>>& block, std::size_t k) {
+      block[0].push_back(h.time[k]);
+      block[1].push_back(h.flow_velocity[k]);
+      block[2].push_back(h.kinetic_energy[k]);
+    };
+    for (std::size_t k = 0; k < h.time.size(); ++k) {
+      if (h.time[k] >= h.measured_from && h.time[k] <= h.measured_to) add_row(sets, k);
+      if (steady[0].empty() && h.time[k] >= h.steady_time) add_row(steady, k);
+    }
+    for (int c = 0; c < 2; ++c) {
+      plot[c] << (r ? ", " : "") << "$" << id << " using 1:" << c + 2 << " with lines lw 1" << colour << " title "
+              << quoted(h.label);
+      if (!sets[0].empty()) plot[c] << ", $" << id << "s using 1:" << c + 2 << " with lines lw 4" << colour << " notitle";
+      if (!steady[0].empty()) plot[c] << ", $" << id << "t using 1:" << c + 2 << " with points pt 7 ps 1.5" << colour << " notitle";
+    }
+    if (!sets[0].empty()) fig.data(id + "s", sets);
+    if (!steady[0].empty()) fig.data(id + "t", steady);
+  }
+  std::ostringstream s;
+  s << "set multiplot layout 2,1 title 'flow history (thick: averaged sets, dot: steady-state test passed)'\n"
+    << "set key outside right top font ',9'\nset xlabel 'time since the tilt (d/g)^{1/2}'\n"
+    << "set ylabel 'mass-averaged v_x / (g d)^{1/2}'\nplot " << plot[0].str() << "\n"
+    << "unset key\nset ylabel 'kinetic energy per particle / m g d'\nplot " << plot[1].str() << "\n"
+    << "unset multiplot\n";
+  fig.script(s.str());
+  return fig.render(folder, "flow_history");
 }
 
 std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, const std::string& folder) {

@@ -2,10 +2,13 @@
 //   granflow plot profiles P.h5... [--field F.h5...] -o DIR    centre-line profiles (paper Fig. 3)
 //   granflow plot section P.h5 [--field F.h5] -o DIR           q6 and vx maps (Fig. 4)
 //   granflow plot rheology P.h5... --rheology R.json -o DIR    μ–I, φ–I and parity (Figs. 5, 6)
+//   granflow plot history P.h5|P.h5.checkpoint.h5... -o DIR    the runs' flow histories
+#include <cmath>
 #include <iostream>
 
 #include "commands.hpp"
 #include "figures.hpp"
+#include "granflow/dem/profile_run.hpp"
 #include "granflow/fitting/bin_selection.hpp"
 #include "granflow/fitting/fit_data.hpp"
 #include "granflow/fitting/rheology_file.hpp"
@@ -35,6 +38,29 @@ std::vector<io::Field> read_fields(const std::vector<std::string>& paths, std::s
   return out;
 }
 
+// The flow history of a profiles file, or of a run in progress from its checkpoint
+// (NAME.checkpoint.h5), with the times counted from the tilt.
+HistoryRun history_of(const std::string& path) {
+  HistoryRun h;
+  const std::string checkpoint = ".checkpoint.h5";
+  if (path.size() > checkpoint.size() && path.compare(path.size() - checkpoint.size(), checkpoint.size(), checkpoint) == 0) {
+    const dem::RunStatus s = dem::read_run_status(path);
+    h.label = run_label(s.scene) + " (" + s.stage + ")";
+    const double tilt = s.tilt_time;
+    h.time = s.history.time;
+    h.kinetic_energy = s.history.kinetic_energy;
+    h.flow_velocity = s.history.flow_velocity;
+    h.steady_time = s.steady_time - tilt;
+    h.measured_from = s.measurement_start - tilt;
+    h.measured_to = s.time - tilt;
+    for (double& t : h.time) t -= tilt;
+  } else {
+    h = history_run(io::read_profiles(path));
+  }
+  if (h.time.empty())
+    throw Error(path + ": no flow history (/history; files of runs started before granflow kept it have none)");
+  return h;
+}
 
 }  // namespace
 
@@ -66,6 +92,14 @@ void add_plot_command(CLI::App& app, const Invocation&) {
     std::cout << cross_section_figure({run_label(runs[0]), &runs[0], fields.empty() ? nullptr : &fields[0]}, o->folder,
                                       "cross_section")
               << "\n";
+  });
+  CLI::App* history = plot->add_subcommand("history", "Mass-averaged vx and kinetic energy since the tilt of DEM runs");
+  history->add_option("files", o->profiles, "Profiles files, or checkpoints (NAME.checkpoint.h5) of runs in progress")->required();
+  common(history);
+  history->callback([o] {
+    std::vector<HistoryRun> runs;
+    for (const auto& path : o->profiles) runs.push_back(history_of(path));
+    std::cout << history_figure(runs, o->folder) << "\n";
   });
   CLI::App* rheology = plot->add_subcommand("rheology", "mu-I and phi-I with the fits, and predicted against measured (Figs. 5, 6)");
   rheology->add_option("profiles", o->profiles, "Profiles files (HDF5) or CSV files, as for granflow fit")->required();

@@ -80,7 +80,6 @@ struct RunState {
   }
 };
 
-// Mass-averaged downslope velocity Σ m vx / Σ m and kinetic energy per particle.
 // What a resumed run may change (profile_run.hpp): the wait for the steady state always, the
 // averaging windows (run.sets, run.set_time, run.sample_interval) while no set has started.
 void require_resumable(const std::optional<io::Scene>& checkpointed, const std::string& stage,
@@ -101,6 +100,7 @@ void require_resumable(const std::optional<io::Scene>& checkpointed, const std::
                            : " (only run.max_steady_wait, run.sets, run.set_time and run.sample_interval may change)"));
 }
 
+// Mass-averaged downslope velocity Σ m vx / Σ m and kinetic energy per particle.
 FlowObservation observe(const Simulation& sim) {
   const ParticleState& s = sim.particles();
   double m = 0.0, p = 0.0;
@@ -290,10 +290,10 @@ RunStatus read_run_status(const std::string& checkpoint_path, const SteadyStateC
   if (!loaded.scene) throw Error(checkpoint_path + ": checkpoint has no scene (not a granflow dem run?)");
   const RunState state = RunState::from(loaded.labels, checkpoint_path);
   io::Hdf5Reader in(checkpoint_path, kCheckpointFormat, kCheckpointVersion);
-  FlowHistory history;
+  RunStatus status;
+  FlowHistory& history = status.history;
   history.load(in);
 
-  RunStatus status;
   status.scene = *loaded.scene;
   status.stage = state.stage;
   status.time = loaded.simulation.time();
@@ -301,6 +301,8 @@ RunStatus read_run_status(const std::string& checkpoint_path, const SteadyStateC
   status.sets_done = state.next_set;
   status.wall_seconds = state.wall_seconds;
   if (state.stage != "settling") status.tilt_time = state.tilt_time;
+  if (state.stage == "measuring")  // the sets follow one another: set k began at start + k set_time
+    status.measurement_start = state.set_start - double(state.next_set) * status.scene.run.set_time;
   if (state.stage == "transient")
     status.wait_left = std::max(0.0, state.tilt_time + status.scene.run.settle_time + status.scene.run.max_steady_wait - status.time);
   SteadyStateCriterion test = criterion;

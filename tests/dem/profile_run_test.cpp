@@ -235,6 +235,9 @@ TEST(ProfileRun, RunStatusReadsTheStageTimesAndDriftsOfACheckpoint) {
   EXPECT_EQ(done.flow_velocity_drift, detector.flow_velocity_drift());
   EXPECT_EQ(done.kinetic_energy_drift, detector.kinetic_energy_drift());
   EXPECT_TRUE(std::isfinite(done.flow_velocity_window_ago));
+  // The sets' start and the whole history, as the profiles file has them.
+  EXPECT_NEAR(done.measurement_start, whole.measurement.at("measurement_start"), 1e-9);
+  EXPECT_TRUE(Eigen::Map<const Eigen::VectorXd>(done.history.time.data(), Eigen::Index(done.history.time.size())) == t);
 
   // A run stopped in its transient: the wait left counts from tilt + settle_time.
   stop = tilt + 2.0;
@@ -245,6 +248,7 @@ TEST(ProfileRun, RunStatusReadsTheStageTimesAndDriftsOfACheckpoint) {
   EXPECT_EQ(waiting.sets_done, 0u);
   EXPECT_NEAR(waiting.wait_left, tilt + 1.0 + 3.0 - waiting.time, 1e-9);
   EXPECT_GT(waiting.wait_left, 1.0);
+  EXPECT_TRUE(std::isnan(waiting.measurement_start));
 }
 
 // A run given the settled state (ProfileRunOptions::settled) continues exactly as the run that

@@ -24,6 +24,7 @@
 #include <functional>
 #include <string>
 
+#include "granflow/dem/flow_history.hpp"
 #include "granflow/dem/simulation.hpp"
 #include "granflow/dem/steady_state.hpp"
 #include "granflow/io/profiles_file.hpp"
@@ -67,6 +68,8 @@ struct RunStatus {
   double flow_velocity_drift = NAN, kinetic_energy_drift = NAN;  // ∞: history shorter than the window
   double max_relative_drift = 0.0;  // the test passes at or below this
   double wall_seconds = NAN;        // of all sessions so far (NaN: not recorded)
+  double measurement_start = NAN;   // measuring: when the first set began
+  FlowHistory history;              // kinetic energy and mass-averaged vx from the tilt on
 };
 
 RunStatus read_run_status(const std::string& checkpoint_path, const SteadyStateCriterion& criterion = {});
