@@ -6,8 +6,8 @@
 //   2. print the invariant fit beside the paper's Table I, and the continuum fit;
 //   3. predict each shipped profile's own scene with its q6 map and compare with the DEM — with
 //      the continuum fit, the invariant fit and Table I — and, with the continuum fit, the held-out
-//      scenes of data/profiles/validation that no fit has seen, and each steady profile with the
-//      fit to the others (leave-one-out);
+//      scenes of data/profiles/validation that no fit has seen, and each steady profile (training
+//      and held out) with the fit to the others (leave-one-out);
 //   4. draw the paper's figures and the runs' flow histories into ./granflow-demo and say where.
 #include <algorithm>
 #include <cmath>
@@ -186,25 +186,33 @@ void run_demo() {
   const std::vector<fs::path> held_out = profiles_in(data / "profiles/validation");
   std::vector<io::Profiles> held_out_runs;
   for (const fs::path& p : held_out) held_out_runs.push_back(io::read_profiles(p.string()));
+  std::vector<std::pair<std::string, ValidationRun>> held_out_validations;
   if (!held_out.empty()) {
-    validate_each("validation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit",
-                  held_out_runs, held_out, continuum.rheology);
+    held_out_validations =
+        validate_each("validation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit",
+                      held_out_runs, held_out, continuum.rheology);
   }
-  // Leave-one-out: each steady profile predicted by the continuum fit to all the other ones — how
-  // well one global rheology and wall ratio carry to a scene they were not fitted to.
-  std::vector<std::size_t> steady;
-  for (std::size_t r = 0; r < runs.size(); ++r)
-    if (runs[r].measurement_notes.at("steady_state") == "reached") steady.push_back(r);
+  // Leave-one-out over every steady shipped profile, training and held out: each predicted by the
+  // continuum fit to all the other ones — how well one global rheology and wall ratio carry to a
+  // scene they were not fitted to.
+  std::vector<const io::Profiles*> steady;
+  std::vector<fs::path> steady_paths;
+  using ProfileSet = std::pair<const std::vector<io::Profiles>*, const std::vector<fs::path>*>;
+  for (const auto& [set, files] : {ProfileSet{&runs, &paths}, ProfileSet{&held_out_runs, &held_out}})
+    for (std::size_t r = 0; r < set->size(); ++r)
+      if ((*set)[r].measurement_notes.at("steady_state") == "reached")
+        steady.push_back(&(*set)[r]), steady_paths.push_back((*files)[r]);
   if (steady.size() >= 3) {
     std::printf("\nleave-one-out: each steady shipped scene predicted with the continuum-measure fit to the others\n");
     std::vector<std::pair<std::string, ValidationRun>> v;
-    for (std::size_t left_out : steady) {
+    for (std::size_t left_out = 0; left_out < steady.size(); ++left_out) {
       std::vector<io::Profiles> others;
       std::vector<fs::path> other_paths;
-      for (std::size_t r : steady)
-        if (r != left_out) others.push_back(runs[r]), other_paths.push_back(paths[r]);
+      for (std::size_t r = 0; r < steady.size(); ++r)
+        if (r != left_out) others.push_back(*steady[r]), other_paths.push_back(steady_paths[r]);
       const MeasureFit fit = fit_measure(fitting::FrictionMeasure::continuum, others, other_paths, paper.rheology);
-      v.emplace_back(paths[left_out].stem().string(), validate_profiles(runs[left_out], fit.rheology, paths[left_out].string()));
+      v.emplace_back(steady_paths[left_out].stem().string(),
+                     validate_profiles(*steady[left_out], fit.rheology, steady_paths[left_out].string()));
     }
     print_validation_table(v);
   }
@@ -216,7 +224,12 @@ void run_demo() {
   std::vector<ProfileRun> series;
   for (std::size_t r = 0; r < runs.size(); ++r)
     series.push_back({run_label(runs[r]), &runs[r], &validations[r].second.prediction.field});
-  std::vector<std::string> figures = {centreline_profiles_figure(series, out.string())};
+  // Fig. 3 over every shipped steady scene, the held-out ones with their out-of-sample predictions.
+  std::vector<ProfileRun> all_series = series;
+  for (std::size_t r = 0; r < held_out_runs.size(); ++r)
+    all_series.push_back({run_label(held_out_runs[r]) + " (held out)", &held_out_runs[r],
+                          &held_out_validations[r].second.prediction.field});
+  std::vector<std::string> figures = {centreline_profiles_figure(all_series, out.string())};
   // Figs. 5 and 6 in both measures: the paper's, and the one the predictions use.
   for (const MeasureFit* fit : {&invariant, &continuum}) {
     std::vector<RheologyPoint> points;
