@@ -162,9 +162,10 @@ void run_demo() {
                    "relates; used for the predictions)",
                    continuum.dis, continuum.ord, paper.rheology);
   if (continuum.rheology.wall_friction_ratio)
-    std::printf("wall friction, continuum measure: mu_w = %.3f ± %.3f times mu_pw (%zu sliding wall bins)\n",
+    std::printf("wall friction, continuum measure: mu_w = %.3f ± %.3f times mu_pw (%zu sliding wall bins, %zu with "
+                "tau_w from the wall contacts)\n",
                 continuum.rheology.wall_friction_ratio->value, continuum.rheology.wall_friction_ratio->standard_error,
-                continuum.rheology.wall_friction_ratio->n_bins);
+                continuum.rheology.wall_friction_ratio->n_bins, continuum.rheology.wall_friction_ratio->n_contact_bins);
 
   // 3. Predict each profile's scene and compare.
   auto validate_each = [](const char* title, const std::vector<io::Profiles>& profiles,

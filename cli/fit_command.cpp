@@ -169,8 +169,10 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   file.measure = measure;
   if (!wall.wall_stress.empty()) {
     file.wall_friction_ratio = wall_friction_ratio(wall);
-    std::printf("wall friction (continuum measure): mu_w = %.3f ± %.3f times mu_pw, from %zu sliding wall bins\n",
-                file.wall_friction_ratio->value, file.wall_friction_ratio->standard_error, file.wall_friction_ratio->n_bins);
+    const WallFrictionRatio& w = *file.wall_friction_ratio;
+    std::printf("wall friction (continuum measure): mu_w = %.3f ± %.3f times mu_pw, from %zu sliding wall bins "
+                "(%zu with tau_w from the wall contacts, the others extrapolated wall-column stress)\n",
+                w.value, w.standard_error, w.n_bins, w.n_contact_bins);
   }
   if (!(file.rheology.ordered.q6 > file.rheology.disordered.q6))
     throw Error("fit: the ordered bins' mean q6 does not exceed the disordered bins' (check the thresholds)");

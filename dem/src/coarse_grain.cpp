@@ -1,5 +1,6 @@
 #include "granflow/dem/coarse_grain.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -77,6 +78,8 @@ void CrossSectionAccumulator::reset() {
   momentum_.assign(n, Vec3{});
   second_moment_.assign(needs_.fluctuations ? n : 0, {});
   contact_.assign(needs_.stress ? n : 0, {});
+  wall_.assign(needs_.stress ? grid_.ny : 0, {});
+  wall_complete_ = true;
   const std::size_t nq = needs_.q6 ? n : 0;
   psi_sum_.assign(nq, 0.0);
   psi_abs_sum_.assign(nq, 0.0);
@@ -133,6 +136,16 @@ void CrossSectionAccumulator::add_particles(const MeasurementFrame& frame) {
 
 void CrossSectionAccumulator::add_contacts(const MeasurementFrame& frame) {
   for (const ContactRecord& c : frame.contacts) {
+    if (c.wall) {  // the traction on the wall, in the y bin of the contact point
+      const double y = c.centre.y - c.branch.y, z = c.centre.z - c.branch.z;
+      const double i = std::floor(y / grid_.dy);
+      if (i >= 0.0 && i < double(grid_.ny)) {
+        std::array<double, 4>& w = wall_[std::size_t(i)];
+        const int side = z < 0.0 ? 0 : 2;
+        w[side] -= c.force.x;
+        w[side + 1] += std::abs(c.force.z);
+      }
+    }
     auto fr = symmetric_outer(c.force, c.branch);
     double ya = c.centre.y - c.branch.y, za = c.centre.z - c.branch.z;
     split_segment_over_bins(grid_, ya, za, c.centre.y, c.centre.z, [&](std::size_t i, std::size_t k, double fraction) {
@@ -279,6 +292,16 @@ SetFields CrossSectionAccumulator::finish() const {
       f["mu"] = mu;
       f["inertial_number"] = I;
       for (int c = 0; c < 6; ++c) f[kStressNames[c]] = sigma[c];
+      if (wall_complete_) {
+        io::SectionMap shear(ny, 2), normal(ny, 2);
+        const double area = S * grid_.length * grid_.dy;  // S samples of the wall strip Lx Δy
+        for (std::size_t i = 0; i < ny; ++i)
+          for (int side = 0; side < 2; ++side) {
+            shear(i, side) = wall_[i][2 * side] / area;
+            normal(i, side) = wall_[i][2 * side + 1] / area;
+          }
+        out.wall = {{"shear_stress", shear}, {"normal_stress", normal}};
+      }
     }
   }
   if (needs_.q6) {
@@ -331,6 +354,7 @@ void CrossSectionAccumulator::for_each_sum(Self& a, Visit&& visit) {
   visit("momentum", flat(a.momentum_), a.momentum_.size(), 3);
   visit("second_moment", flat(a.second_moment_), a.second_moment_.size(), 6);
   visit("contact", flat(a.contact_), a.contact_.size(), 6);
+  visit("wall_traction", flat(a.wall_), a.wall_.size(), 4);
   visit("psi_sum", flat(a.psi_sum_), a.psi_sum_.size(), 2);
   visit("psi_abs_sum", a.psi_abs_sum_.data(), a.psi_abs_sum_.size(), 1);
   visit("psi_abs2_sum", a.psi_abs2_sum_.data(), a.psi_abs2_sum_.size(), 1);
@@ -352,6 +376,10 @@ void CrossSectionAccumulator::load(const io::Hdf5Reader& in, const std::string& 
   reset();
   samples_ = static_cast<std::size_t>(in.read_integer(group, "samples"));
   for_each_sum(*this, [&](const char* name, double* data, std::size_t rows, std::size_t cols) {
+    if (std::string(name) == "wall_traction" && rows > 0 && !in.has(group + "/" + name)) {
+      wall_complete_ = false;  // a checkpoint from before the wall tractions were kept
+      return;
+    }
     std::vector<double> values = in.read_doubles(group + "/" + name);
     if (values.size() != rows * cols)
       throw Error(in.path() + ": " + group + "/" + name + " does not match the bin grid of the run");
@@ -362,13 +390,16 @@ void CrossSectionAccumulator::load(const io::Hdf5Reader& in, const std::string& 
 void save_set(io::Hdf5Writer& out, const std::string& group, const SetFields& set) {
   for (const auto& [name, map] : set.maps) out.write(group + "/" + name, map);
   out.write(group + "/fine/number_density", set.fine_number_density);
+  for (const auto& [name, map] : set.wall) out.write(group + "/wall/" + name, map);
 }
 
 SetFields load_set(const io::Hdf5Reader& in, const std::string& group) {
   SetFields set;
   for (const std::string& name : in.members(group))
-    if (name != "fine") set.maps[name] = in.read_map(group + "/" + name);
+    if (name != "fine" && name != "wall") set.maps[name] = in.read_map(group + "/" + name);
   set.fine_number_density = in.read_map(group + "/fine/number_density");
+  if (in.has(group + "/wall"))
+    for (const std::string& name : in.members(group + "/wall")) set.wall[name] = in.read_map(group + "/wall/" + name);
   return set;
 }
 
@@ -413,6 +444,11 @@ io::Profiles combine_sets(const BinGrid& grid, const std::vector<SetFields>& set
   } else {
     p.fine_number_density = io::SectionMap::Zero(long(grid.n_fine), long(grid.nz));
   }
+  const bool walls = std::all_of(sets.begin(), sets.end(), [](const SetFields& s) { return !s.wall.empty(); });
+  if (walls)
+    for (const auto& [name, first] : sets[0].wall)
+      mean_and_std([&](const SetFields& s) -> const io::SectionMap& { return s.wall.at(name); }, p.wall_mean[name],
+                   p.wall_std[name]);
   p.set_flow_rate.resize(Eigen::Index(sets.size()));
   for (std::size_t k = 0; k < sets.size(); ++k) p.set_flow_rate[Eigen::Index(k)] = volume_flow_rate(sets[k], grid);
   if (!p.set_flow_rate.allFinite()) p.set_flow_rate.resize(0);

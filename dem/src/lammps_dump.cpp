@@ -245,7 +245,8 @@ MeasurementFrame read_lammps_frame(const io::Scene& scene, const LammpsDumpFrame
       frame.contacts.push_back({row.wall_force,
                                 {row.x.x - row.wall_point.x, row.x.y - row.wall_point.y, row.x.z - row.wall_point.z},
                                 row.x,
-                                false});
+                                false,
+                                true});
   }
   if (!contacts) return frame;
 

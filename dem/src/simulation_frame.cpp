@@ -28,7 +28,8 @@ void fill_frame(const Simulation& sim, bool with_contacts, MeasurementFrame& fra
     frame.contacts.push_back({{c.force[0], c.force[1], c.force[2]},
                               {-c.branch[0], -c.branch[1], -c.branch[2]},
                               centre,
-                              c.kind == PartnerKind::particle});
+                              c.kind == PartnerKind::particle,
+                              c.kind == PartnerKind::wall_lower || c.kind == PartnerKind::wall_upper});
   });
 }
 

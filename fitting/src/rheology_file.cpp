@@ -127,6 +127,7 @@ RheologyFile parse_rheology(const std::string& json_text, const std::string& sou
     r.value = w["value"].get<double>();
     r.standard_error = w.contains("stderr") && w["stderr"].is_number() ? w["stderr"].get<double>() : NAN;
     r.n_bins = w.contains("n_points") ? w["n_points"].get<std::size_t>() : 0;
+    r.n_contact_bins = w.contains("n_contact_points") ? w["n_contact_points"].get<std::size_t>() : 0;
     file.wall_friction_ratio = r;
   }
   return file;
@@ -152,7 +153,7 @@ std::string rheology_to_json(const RheologyFile& file) {
   root["friction_measure"] = friction_measure_name(file.measure);
   if (file.wall_friction_ratio) {
     const WallFrictionRatio& w = *file.wall_friction_ratio;
-    root["wall_friction_ratio"] = {{"value", w.value}, {"n_points", w.n_bins}};
+    root["wall_friction_ratio"] = {{"value", w.value}, {"n_points", w.n_bins}, {"n_contact_points", w.n_contact_bins}};
     root["wall_friction_ratio"]["stderr"] = std::isfinite(w.standard_error) ? json(w.standard_error) : json(nullptr);
   }
   return root.dump(2) + "\n";

@@ -1,6 +1,8 @@
 #include "granflow/fitting/wall_friction.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "granflow/fitting/friction_measure.hpp"
 #include "granflow/fitting/profile_data.hpp"
@@ -23,14 +25,18 @@ void WallBins::add(const io::Profiles& p, const std::string& source) {
   const double dy = ny > 1 ? p.y[1] - p.y[0] : p.scene.measure.bin_dy;
   const io::SectionMap P_h = hydrostatic_pressure(p);
   const double v_max = vx.unaryExpr([](double v) { return std::isfinite(v) ? v : 0.0; }).maxCoeff();
-  for (auto [wall, next] : {std::pair<Eigen::Index, Eigen::Index>{0, 1}, {nz - 1, nz - 2}}) {
+  const auto traction = p.wall_mean.find("shear_stress");
+  const bool contacts = traction != p.wall_mean.end();
+  for (auto [wall, next, side] : {std::tuple<Eigen::Index, Eigen::Index, Eigen::Index>{0, 1, 0}, {nz - 1, nz - 2, 1}}) {
     const double H = free_surface_height(p.y, phi.col(wall), dy);
     for (Eigen::Index i = 0; i < ny; ++i) {
       if (!(phi(i, wall) >= kMaterial) || !(vx(i, wall) >= kSlidingFraction * v_max)) continue;
       if (p.y[i] < kEdgeExclusion || H - p.y[i] < kEdgeExclusion) continue;
-      if (!std::isfinite(sxz(i, wall)) || !std::isfinite(sxz(i, next))) continue;
-      wall_stress.push_back(std::abs(1.5 * sxz(i, wall) - 0.5 * sxz(i, next)));
+      const double tau = contacts ? traction->second(i, side) : 1.5 * sxz(i, wall) - 0.5 * sxz(i, next);
+      if (!std::isfinite(tau)) continue;
+      wall_stress.push_back(std::abs(tau));
       coulomb_stress.push_back(mu_pw * P_h(i, wall));
+      from_contacts.push_back(contacts);
     }
   }
 }
@@ -38,6 +44,7 @@ void WallBins::add(const io::Profiles& p, const std::string& source) {
 WallFrictionRatio wall_friction_ratio(const WallBins& bins) {
   WallFrictionRatio r;
   r.n_bins = bins.wall_stress.size();
+  r.n_contact_bins = std::size_t(std::count(bins.from_contacts.begin(), bins.from_contacts.end(), true));
   if (r.n_bins == 0) return r;
   double tau = 0.0, coulomb = 0.0, sum = 0.0, sum2 = 0.0;
   for (std::size_t b = 0; b < r.n_bins; ++b) {

@@ -30,6 +30,11 @@ void write_profiles(const std::string& path, const Profiles& p) {
   }
   if (p.fine_number_density.size() != 0)
     check_shape(path + ": /fine/number_density", p.fine_number_density, p.fine_y.size(), p.nz());
+  for (const auto& [name, map] : p.wall_mean) {
+    check_shape(path + ": /wall/mean/" + name, map, p.ny(), 2);
+    if (!p.wall_std.count(name)) throw Error(path + ": /wall/mean/" + name + " has no /wall/std/" + name);
+    check_shape(path + ": /wall/std/" + name, p.wall_std.at(name), p.ny(), 2);
+  }
   write_atomically(path, [&](const std::string& temporary) {
     Hdf5Writer out(temporary, "profiles", kProfilesFormatVersion);
     write_scene_group(out, p.scene);
@@ -44,6 +49,8 @@ void write_profiles(const std::string& path, const Profiles& p) {
     for (const auto& [name, value] : p.measurement_notes) out.attribute("/measurement", name, value);
     for (const auto& [name, series] : p.history) out.write("/history/" + name, series);
     if (p.set_flow_rate.size() > 0) out.write("/sets/flow_rate", p.set_flow_rate);
+    for (const auto& [name, map] : p.wall_mean) out.write("/wall/mean/" + name, map);
+    for (const auto& [name, map] : p.wall_std) out.write("/wall/std/" + name, map);
     write_provenance_group(out, p.provenance);
     out.close();
   });
@@ -71,6 +78,13 @@ Profiles read_profiles(const std::string& path) {
   if (in.has("/history"))
     for (const std::string& name : in.members("/history")) p.history[name] = in.read_vector("/history/" + name);
   if (in.has("/sets/flow_rate")) p.set_flow_rate = in.read_vector("/sets/flow_rate");
+  if (in.has("/wall/mean"))
+    for (const std::string& name : in.members("/wall/mean")) {
+      p.wall_mean[name] = in.read_map("/wall/mean/" + name);
+      check_shape(path + ": /wall/mean/" + name, p.wall_mean[name], p.ny(), 2);
+      p.wall_std[name] = in.read_map("/wall/std/" + name);
+      check_shape(path + ": /wall/std/" + name, p.wall_std[name], p.ny(), 2);
+    }
   p.provenance = read_provenance_group(in);
   return p;
 }

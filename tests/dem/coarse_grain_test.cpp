@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "../io/test_files.hpp"
 #include "lattices.hpp"
 
 namespace granflow::dem {
@@ -113,6 +114,63 @@ TEST(CoarseGrain, VerticalForceChainsGiveTheirNormalStress) {
       EXPECT_NEAR(s.maps.at("mu")(i, k), std::sqrt(3.0), 1e-12);
     }
   }
+}
+
+TEST(CoarseGrain, WallContactsGiveTheWallTractionsOfTheirContactPointsBin) {
+  // Two samples; per sample, on the wall z = −3 two contacts in the bin y ∈ [2, 3) pull each
+  // particle back with f_x = −0.4 and push it off with f_z = 1.0 (+: into the channel), and on
+  // z = +3 one contact in y ∈ [5, 6) with f = (−0.2, 0, −0.5). The strip is Lx Δy = 6 · 1, so
+  // τw = 2 · 0.4 / 6 and σw = 2 · 1.0 / 6 on the first wall, 0.2 / 6 and 0.5 / 6 on the second;
+  // the particle's centre may sit in another y bin than its contact point (it does for one).
+  MeasurementFrame f = simple_cubic(1.0, 6.0, 8, 6.0, {0.3, 0.0, 0.41});
+  const Vec3 a{1.0, 2.5, -2.5}, b{3.0, 3.4, -2.5}, c{2.0, 5.5, 2.5};
+  f.contacts.push_back({{-0.4, 0.0, 1.0}, {0.0, 0.0, 0.5}, a, false, true});
+  f.contacts.push_back({{-0.4, 0.0, 1.0}, {0.0, 0.9, 0.5}, b, false, true});  // contact point y = 2.5
+  f.contacts.push_back({{-0.2, 0.0, -0.5}, {0.0, 0.0, -0.5}, c, false, true});
+  f.contacts.push_back({{5.0, 0.0, 5.0}, {0.0, 1.0, 0.0}, c, false, false});  // a base contact: not the wall
+  BinGrid grid = BinGrid::make(6.0, 6.0, 8.0, 1.0, 1.0, 0.05);
+  CrossSectionAccumulator acc(grid, options_for({"stress_xz"}));
+  acc.add_sample(f);
+  acc.add_sample(f);
+  SetFields s = acc.finish();
+  const io::SectionMap& tau = s.wall.at("shear_stress");
+  const io::SectionMap& normal = s.wall.at("normal_stress");
+  ASSERT_EQ(tau.rows(), 8);
+  ASSERT_EQ(tau.cols(), 2);
+  for (Eigen::Index i = 0; i < 8; ++i) {
+    EXPECT_NEAR(tau(i, 0), i == 2 ? 0.8 / 6.0 : 0.0, 1e-15) << i;
+    EXPECT_NEAR(normal(i, 0), i == 2 ? 2.0 / 6.0 : 0.0, 1e-15) << i;
+    EXPECT_NEAR(tau(i, 1), i == 5 ? 0.2 / 6.0 : 0.0, 1e-15) << i;
+    EXPECT_NEAR(normal(i, 1), i == 5 ? 0.5 / 6.0 : 0.0, 1e-15) << i;
+  }
+  // Without a stress field nothing of the contacts is accumulated: no wall tractions either.
+  CrossSectionAccumulator velocity_only(grid, options_for({"vx"}));
+  velocity_only.add_sample(f);
+  EXPECT_TRUE(velocity_only.finish().wall.empty());
+
+  // A checkpoint of a set in progress written before the wall tractions were kept (its sums
+  // without "wall_traction") resumes that set with everything else, and without wall tractions.
+  granflow::testing::ScratchFolder dir;
+  {
+    io::Hdf5Writer out(dir.file("now.h5"), "test", 1);
+    acc.save(out, "/set");
+    out.close();
+  }
+  {
+    io::Hdf5Reader now(dir.file("now.h5"), "test", 1);
+    io::Hdf5Writer old(dir.file("old.h5"), "test", 1);
+    old.attribute("/set", "samples", now.read_integer("/set", "samples"));
+    for (const std::string& name : now.members("/set"))
+      if (name != "wall_traction") old.write("/set/" + name, now.read_doubles("/set/" + name), 1);
+    old.close();
+  }
+  CrossSectionAccumulator resumed(grid, options_for({"stress_xz"}));
+  resumed.load(io::Hdf5Reader(dir.file("old.h5"), "test", 1), "/set");
+  const SetFields without = resumed.finish();
+  EXPECT_TRUE(without.wall.empty());
+  EXPECT_TRUE(without.maps.at("stress_xz").isApprox(s.maps.at("stress_xz")));
+  resumed.load(io::Hdf5Reader(dir.file("now.h5"), "test", 1), "/set");
+  EXPECT_TRUE(resumed.finish().wall.at("shear_stress") == tau);
 }
 
 TEST(CoarseGrain, SegmentFractionsSumToOneInsideTheGrid) {

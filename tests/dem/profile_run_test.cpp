@@ -63,6 +63,42 @@ TEST(ProfileRun, StaticBedCarriesItsWeight) {
   }
 }
 
+TEST(ProfileRun, TiltedBedCarriesItsDownslopeWeightOnBaseAndWalls) {
+  // A bed at rest below its angle of repose between frictional walls (μpw = 0.5): the downslope
+  // momentum balance of the layer above the plane through row i is exact at rest,
+  //   ρp g sin β ∫∫_{y > y_i} φ dA = ∫ σxy(y_i) dz + Σ_walls ∫_{y_i}^H τw dy,
+  // with τw the walls' tractions measured from the wall contacts themselves (row i's own wall
+  // traction counted half). The walls carry more than 10 % here, so without them the balance
+  // fails. Single rows scatter by ±6 % (σxy of the frozen force network of 400 particles, rows of
+  // ~60 contacts; more samples of a bed at rest do not average it), so the balance is asserted
+  // summed over the rows, to 3 % as for the static weight above; the walls' friction is mobilised
+  // at most to μpw: |τw| ≤ μpw σw in every bin.
+  io::Scene scene = small_scene(14.0, 400, 2.0, 2);
+  scene.channel.wall_friction = 0.5;
+  scene.run.steady_window = 5.0;
+  io::Profiles p = run_profiles(scene, ProfileRunOptions{});
+  ASSERT_EQ(p.measurement_notes.at("steady_state"), "reached");
+  const io::SectionMap& tau_w = p.wall_mean.at("shear_stress");
+  const io::SectionMap& sigma_w = p.wall_mean.at("normal_stress");
+  const std::size_t top = top_row(p);
+  ASSERT_GT(top, 6u);
+  const double sin_beta = std::sin(io::inclination_rad(scene.channel)), dy = scene.measure.bin_dy;
+  const double width = scene.channel.width;
+  double drive_sum = 0.0, carried_sum = 0.0;
+  for (std::size_t i = 1; i + 2 < top; ++i) {
+    const double drive = io::kParticleDensity * sin_beta * width_averaged_load_above(p, i) * width;
+    double walls = 0.5 * (tau_w(Eigen::Index(i), 0) + tau_w(Eigen::Index(i), 1)) * dy;
+    for (std::size_t j = i + 1; j < p.ny(); ++j) walls += (tau_w(Eigen::Index(j), 0) + tau_w(Eigen::Index(j), 1)) * dy;
+    EXPECT_GT(walls, 0.1 * drive) << "y = " << p.y[Eigen::Index(i)];
+    drive_sum += drive;
+    carried_sum += row_mean(p.field("stress_xy"), i) * width + walls;
+  }
+  EXPECT_NEAR(carried_sum, drive_sum, 0.03 * drive_sum);
+  for (Eigen::Index i = 0; i < tau_w.rows(); ++i)
+    for (Eigen::Index side = 0; side < 2; ++side)
+      EXPECT_LE(std::abs(tau_w(i, side)), 0.5 * sigma_w(i, side) * (1.0 + 1e-9)) << "row " << i << " side " << side;
+}
+
 TEST(ProfileRun, FlowingLayerBalancesGravityWithShearStress) {
   // Frictionless walls: the x momentum balance ∂σxy/∂y + ρp φ g sin β = 0 with σxy(H) = 0 gives
   // σxy(y) = ρp g sin β ∫_y^H φ dy′ in the bulk of a steady flow, σ tension-positive (the paper's

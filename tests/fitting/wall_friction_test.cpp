@@ -40,6 +40,30 @@ TEST(WallFriction, RecoversTheRatioOnTheSlidingBins) {
   EXPECT_NEAR(r.value, kRatio, 1e-12);
   EXPECT_NEAR(r.standard_error, 0.0, 1e-12);
   EXPECT_EQ(r.n_bins, 28u);
+  EXPECT_EQ(r.n_contact_bins, 0u);
+}
+
+// A file with the walls' own tractions (/wall/mean/shear_stress) is measured by them, not by the
+// extrapolated wall-column stress: here they say 0.7 on one wall and 0.9 on the other while σxz
+// still says 0.85, and the ratio is their force-weighted mean 0.8.
+TEST(WallFriction, TheWallContactsTractionsComeFirst) {
+  io::Profiles p = walled_profile(0.2);
+  const double weight = io::kParticleDensity * std::cos(io::inclination_rad(p.scene.channel));
+  io::SectionMap shear(p.ny(), 2);
+  for (Eigen::Index i = 0; i < Eigen::Index(p.ny()); ++i) {
+    const double P = weight * kPhi * (kH - p.y[i]);
+    shear(i, 0) = 0.7 * 0.2 * P;
+    shear(i, 1) = 0.9 * 0.2 * P;
+  }
+  p.wall_mean = {{"shear_stress", shear}};
+  WallBins bins;
+  bins.add(p, "walled.h5");
+  const WallFrictionRatio r = wall_friction_ratio(bins);
+  EXPECT_EQ(r.n_bins, 28u);
+  EXPECT_EQ(r.n_contact_bins, 28u);
+  EXPECT_NEAR(r.value, 0.8, 1e-12);
+  // per-bin ratios 0.7 and 0.9, 14 each: standard deviation 0.1 · √(28/27), over √28
+  EXPECT_NEAR(r.standard_error, 0.1 * std::sqrt(28.0 / 27.0) / std::sqrt(28.0), 1e-12);
 }
 
 TEST(WallFriction, FrictionlessWallsAddNothing) {

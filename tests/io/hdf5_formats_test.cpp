@@ -53,6 +53,8 @@ Profiles sample_profiles() {
   p.history["time"] = Eigen::VectorXd::LinSpaced(7, 0.0, 3.0);
   p.history["flow_velocity"] = Eigen::VectorXd::LinSpaced(7, 1.0, 1.0 / 3.0);
   p.set_flow_rate = Eigen::Vector4d(10.5, 10.25, 1.0 / 3.0, 10.0);
+  p.wall_mean = {{"shear_stress", pattern(40, 2, 50.0)}, {"normal_stress", pattern(40, 2, 51.0)}};
+  p.wall_std = {{"shear_stress", pattern(40, 2, 52.0)}, {"normal_stress", pattern(40, 2, 53.0)}};
   p.provenance.version = "0.1.0+test";
   p.provenance.command_line = "granflow dem scene.toml -o p.h5";
   p.provenance.wall_time_seconds = 3600.25;
@@ -84,6 +86,11 @@ TEST(ProfilesFile, RoundTripIsBitForBit) {
   ASSERT_EQ(q.history.size(), p.history.size());
   for (const auto& [name, series] : p.history) EXPECT_TRUE(bitwise_equal(q.history.at(name), series)) << name;
   EXPECT_TRUE(bitwise_equal(q.set_flow_rate, p.set_flow_rate));
+  ASSERT_EQ(q.wall_mean.size(), 2u);
+  for (const auto& [name, map] : p.wall_mean) {
+    EXPECT_TRUE(bitwise_equal(q.wall_mean.at(name), map)) << name;
+    EXPECT_TRUE(bitwise_equal(q.wall_std.at(name), p.wall_std.at(name))) << name;
+  }
   EXPECT_EQ(q.provenance.version, p.provenance.version);
   EXPECT_EQ(q.provenance.command_line, p.provenance.command_line);
   EXPECT_EQ(q.provenance.wall_time_seconds, p.provenance.wall_time_seconds);
@@ -188,6 +195,15 @@ TEST(ProfilesFile, MismatchedShapesAreRefusedOnWrite) {
   Profiles p = sample_profiles();
   p.std["vx"] = SectionMap::Zero(3, 3);
   EXPECT_THROW(write_profiles(dir.file("p.h5"), p), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("p.h5")));
+  p = sample_profiles();
+  p.wall_mean["shear_stress"] = SectionMap::Zero(40, 6);  // a wall profile has two columns
+  try {
+    write_profiles(dir.file("p.h5"), p);
+    FAIL() << "wrote a wall profile of the wrong shape";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), dir.file("p.h5") + ": /wall/mean/shear_stress has shape [40][6], expected [40][2]");
+  }
   EXPECT_FALSE(std::filesystem::exists(dir.file("p.h5")));
 }
 

@@ -13,6 +13,10 @@
 //   γ̇      = ∂v̄x/∂y (central differences; forward as in the paper on request),  I = γ̇ d/√(P/ρp)
 //   q6     = |⟨Ψ⟩|, q6_local = ⟨|Ψ|⟩ over samples, Ψ = the bin's mean ψ6 of particles with
 //            in-layer neighbours (see q6.hpp); n(y) from centroids in fine bins.
+// With the stress, the tractions the particles exert on each sidewall, from the wall contacts
+// themselves, per y bin of their contact points (columns: the wall at z = −Lz/2, at z = +Lz/2):
+//   τw = −Σ_c f_c,x / (S Lx Δy)   (the wall's resistance to downslope flow: positive),
+//   σw = Σ_c |f_c,z| / (S Lx Δy)  (the normal stress on the wall), with f_c the force on the particle.
 #include <complex>
 #include <map>
 #include <set>
@@ -45,10 +49,12 @@ struct FieldNeeds {
   static FieldNeeds for_fields(const std::set<std::string>& fields);
 };
 
-// The fields of one averaging set, each [ny][nz] (fine number density [n_fine][nz]).
+// The fields of one averaging set, each [ny][nz] (fine number density [n_fine][nz]); the wall
+// tractions "shear_stress" and "normal_stress" [ny][2] (empty when not measured).
 struct SetFields {
   std::map<std::string, io::SectionMap> maps;
   io::SectionMap fine_number_density;
+  std::map<std::string, io::SectionMap> wall;
 };
 
 struct CoarseGrainOptions {
@@ -68,7 +74,8 @@ class CrossSectionAccumulator {
   // The set's fields; the accumulator can then be reset for the next set.
   SetFields finish() const;
   void reset();
-  // The running sums, for checkpoints: a restored accumulator continues the set exactly.
+  // The running sums, for checkpoints: a restored accumulator continues the set exactly (a
+  // checkpoint written before the wall tractions were measured: the set goes without them).
   void save(io::Hdf5Writer& out, const std::string& group) const;
   void load(const io::Hdf5Reader& in, const std::string& group);
 
@@ -90,6 +97,8 @@ class CrossSectionAccumulator {
   std::vector<Vec3> momentum_;
   std::vector<std::array<double, 6>> second_moment_;   // Σ w m v⊗v (xx, xy, xz, yy, yz, zz)
   std::vector<std::array<double, 6>> contact_;         // Σ ℓ sym(f⊗r)
+  std::vector<std::array<double, 4>> wall_;            // per y bin: Σ −f_x, Σ |f_z| at z = −Lz/2, then +Lz/2
+  bool wall_complete_ = true;                          // false: the set started before wall sums were kept
   std::vector<std::complex<double>> psi_sum_;          // Σ_samples Ψ
   std::vector<double> psi_abs_sum_, psi_abs2_sum_, psi_random_variance_;
   std::vector<double> psi_samples_, with_neighbours_, without_neighbours_;
@@ -104,9 +113,9 @@ SetFields load_set(const io::Hdf5Reader& in, const std::string& group);
 // mass-weighted bin mean, so φ vx is the bin's volume flux density); NaN without φ or vx.
 double volume_flow_rate(const SetFields& set, const BinGrid& grid);
 
-// Mean and standard deviation (over sets, n − 1) of every field into a profiles struct, and each
-// set's volume flow rate; the grid, the fine bins and the fields are set, the scene, provenance
-// and measurement notes are left to the caller.
+// Mean and standard deviation (over sets, n − 1) of every field into a profiles struct (the wall
+// tractions when every set has them), and each set's volume flow rate; the grid, the fine bins
+// and the fields are set, the scene, provenance and measurement notes are left to the caller.
 io::Profiles combine_sets(const BinGrid& grid, const std::vector<SetFields>& sets);
 
 // Fraction of the branch segment a → b (projected on y–z) inside each bin: calls

@@ -20,6 +20,7 @@ struct ContactRecord {
   Vec3 branch;       // x_i − x_partner
   Vec3 centre;       // x_i (the branch segment runs from centre − branch to centre)
   bool both_flowing; // partner is a flowing particle: the pair is listed once, not twice
+  bool wall = false; // partner is a sidewall (the branch runs from the contact point on it)
 };
 
 struct MeasurementFrame {

@@ -7,7 +7,8 @@
 // correlation {parameters: [names], matrix: [[...]]} (null where unavailable), at_bound and
 // shared (parameter names). "friction_measure": "invariant" (default, the paper's μ = |τ|/P) or
 // "continuum" (friction_measure.hpp) says which μ and I the parameters describe. Optional
-// "wall_friction_ratio": {value, stderr, n_points}: the continuum's wall friction is value · μpw
+// "wall_friction_ratio": {value, stderr, n_points, n_contact_points (of them, τw from the wall
+// contacts; fitting/wall_friction.hpp)}: the continuum's wall friction is value · μpw
 // (wall_friction.hpp); without it, μpw.
 #include <vector>
 #include <map>

@@ -8,6 +8,9 @@
 //   /history/<series>           the run's time series from the tilt on (time, kinetic_energy,
 //                               flow_velocity); optional
 //   /sets/flow_rate             the volume flow rate Σ φ vx ΔyΔz of each averaging set; optional
+//   /wall/mean/<name>, /wall/std/<name>   [ny][2] the sidewall tractions from the wall contacts per
+//                               y bin, columns z = −Lz/2, +Lz/2 (shear_stress, normal_stress;
+//                               dem/coarse_grain.hpp); optional
 //   /provenance   version, command line, wall time, threads, particle_steps_per_second
 #include <map>
 #include <string>
@@ -30,6 +33,7 @@ struct Profiles {
   std::map<std::string, std::string> measurement_notes;
   std::map<std::string, Eigen::VectorXd> history;
   Eigen::VectorXd set_flow_rate;
+  std::map<std::string, SectionMap> wall_mean, wall_std;  // [ny][2]; empty: not measured
   Provenance provenance;
 
   std::size_t ny() const { return static_cast<std::size_t>(y.size()); }
