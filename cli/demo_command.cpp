@@ -28,6 +28,9 @@
 namespace granflow::cli {
 namespace {
 
+// The continuum field of a validation for the figures (none where no steady state was found).
+const io::Field* prediction_of(const ValidationRun& run) { return run.failure.empty() ? &run.prediction.field : nullptr; }
+
 namespace fs = std::filesystem;
 
 // Where the shipped data live: GRANFLOW_DATA if set, else the source tree's data/.
@@ -173,7 +176,7 @@ void run_demo() {
     std::printf("\n%s\n", title);
     std::vector<std::pair<std::string, ValidationRun>> v;
     for (std::size_t r = 0; r < profiles.size(); ++r)
-      v.emplace_back(files[r].stem().string(), validate_profiles(profiles[r], rheology, files[r].string()));
+      v.emplace_back(files[r].stem().string(), validate_profiles_in_table(profiles[r], rheology, files[r].string()));
     print_validation_table(v);
     return v;
   };
@@ -213,7 +216,7 @@ void run_demo() {
         if (r != left_out) others.push_back(*steady[r]), other_paths.push_back(steady_paths[r]);
       const MeasureFit fit = fit_measure(fitting::FrictionMeasure::continuum, others, other_paths, paper.rheology);
       v.emplace_back(steady_paths[left_out].stem().string(),
-                     validate_profiles(*steady[left_out], fit.rheology, steady_paths[left_out].string()));
+                     validate_profiles_in_table(*steady[left_out], fit.rheology, steady_paths[left_out].string()));
     }
     print_validation_table(v);
   }
@@ -224,12 +227,12 @@ void run_demo() {
   // 4. Figures.
   std::vector<ProfileRun> series;
   for (std::size_t r = 0; r < runs.size(); ++r)
-    series.push_back({run_label(runs[r]), &runs[r], &validations[r].second.prediction.field});
+    series.push_back({run_label(runs[r]), &runs[r], prediction_of(validations[r].second)});
   // Fig. 3 over every shipped steady scene, the held-out ones with their out-of-sample predictions.
   std::vector<ProfileRun> all_series = series;
   for (std::size_t r = 0; r < held_out_runs.size(); ++r)
     all_series.push_back({run_label(held_out_runs[r]) + " (held out)", &held_out_runs[r],
-                          &held_out_validations[r].second.prediction.field});
+                          prediction_of(held_out_validations[r].second)});
   std::vector<std::string> figures = {centreline_profiles_figure(all_series, out.string())};
   // Figs. 5 and 6 in both measures: the paper's, and the one the predictions use.
   for (const MeasureFit* fit : {&invariant, &continuum}) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "granflow/fitting/wall_friction.hpp"
+#include "granflow/io/error.hpp"
 #include "table_cell.hpp"
 
 namespace granflow::cli {
@@ -45,6 +46,18 @@ ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::Rhe
   return run;
 }
 
+ValidationRun validate_profiles_in_table(const io::Profiles& profiles, const fitting::RheologyFile& rheology,
+                                         const std::string& source) {
+  try {
+    return validate_profiles(profiles, rheology, source);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::no_solution) throw;
+    ValidationRun failed;
+    failed.failure = e.what();
+    return failed;
+  }
+}
+
 nlohmann::json validation_json(const ValidationRun& run) {
   const continuum::ValidationReport& r = run.report;
   auto number_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
@@ -71,6 +84,10 @@ void print_validation_table(const std::vector<std::pair<std::string, ValidationR
   std::printf("%-44s %6s %6s %9s %9s %9s %8s %8s %9s %9s %9s %7s %7s\n", "profiles", "mu_w", "DEM", "vx L2", "centre L2",
               "Q error", "±Q(mu_w)", "±Q(sets)", "phi L2", "Q DEM", "Q cont.", "bed DEM", "bed c.");
   for (const auto& [name, run] : runs) {
+    if (!run.failure.empty()) {
+      std::printf("%-44s %s\n", name.c_str(), run.failure.c_str());
+      continue;
+    }
     const continuum::ValidationReport& r = run.report;
     std::printf("%-44s %6.3g %6s %8.1f%% %8.1f%% %+8.1f%% %8s %8s %8.1f%% %9.4g %9.4g %7.2f %7.2f\n", name.c_str(),
                 run.wall_friction, table_cell(run.dem_wall_friction, "%.3g").c_str(), 100 * r.vx_rel_l2,

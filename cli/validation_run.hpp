@@ -25,6 +25,7 @@ struct ValidationRun {
   double flow_rate_dem_error = NAN;
   continuum::Prediction prediction;
   continuum::ValidationReport report;
+  std::string failure;  // the demo's tables: why no steady state was found ("" = a prediction)
 };
 
 // The continuum's wall friction is the rheology file's effective one (fitting/wall_friction.hpp).
@@ -32,6 +33,10 @@ struct ValidationRun {
 // of μw at μpw ≥ 0.1), so the wall ratio's standard error is carried to Q by two more solves.
 ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::RheologyFile& rheology,
                                 const std::string& source);
+// The same for a table of many scenes: a scene with no steady state (Error no_solution) is a run
+// with its failure set, not the end of the table.
+ValidationRun validate_profiles_in_table(const io::Profiles& profiles, const fitting::RheologyFile& rheology,
+                                         const std::string& source);
 nlohmann::json validation_json(const ValidationRun& run);
 void print_validation_table(const std::vector<std::pair<std::string, ValidationRun>>& runs);
 

@@ -85,28 +85,37 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
   std::unique_ptr<KinsolSteadySolver>& solver = newton ? *newton : own;
   ContinuationResult result;
   const double target = options.regularisation > 0.0 ? options.regularisation : options.epsilon_min;
+  // Step control (continuation.hpp): Newton alone on shorter steps, then the method's fallback.
+  constexpr double kFullStep = 10.0;
+  constexpr int kStepHalvings = 3;
+  ContinuationOptions newton_only = options;
+  if (options.method == "auto") newton_only.method = "kinsol";
   double epsilon = std::max(options.epsilon_start, target);
-  double previous_q = 0.0;
-  for (int level = 0;; ++level) {
+  double previous_q = 0.0, step = kFullStep;
+  int halvings = 0;
+  for (int level = 0;;) {
     problem.set_regularisation(epsilon, epsilon * problem.spec().d);  // δ = ε d
-    if (options.method == "cvode" && level >= 2) {
-      // CVODE alone cannot follow the regularised Coulomb wall and yield below some ε (the
-      // right-hand side turns non-smooth on the scale δ and the steps collapse): keep the last
-      // level it reached, whose flow-rate change is then the recorded regularisation error.
-      Eigen::VectorXd u_kept = u, phi_kept = problem.phi();
-      const double epsilon_kept = result.epsilon;
-      try {
-        solve_level(problem, u, options, result.stats, &solver);
-      } catch (const Error& e) {
-        if (e.kind() != ErrorKind::no_solution) throw;
-        u = u_kept;
-        problem.set_phi(phi_kept);
-        problem.set_regularisation(epsilon_kept, epsilon_kept * problem.spec().d);
-        result.regularisation_limited_by = result.stats.last_failure;
-        break;
+    Eigen::VectorXd u_kept = u, phi_kept = problem.phi();
+    // CVODE alone cannot follow the regularised Coulomb wall and yield below some ε in 2D (the
+    // right-hand side turns non-smooth on the scale δ and its steps collapse): it gets one try.
+    const bool last_try = level == 0 || halvings == kStepHalvings || options.method == "cvode";
+    try {
+      solve_level(problem, u, last_try ? options : newton_only, result.stats, &solver);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::no_solution || level == 0) throw;
+      u = u_kept;
+      problem.set_phi(phi_kept);
+      const double reached = result.epsilon;
+      if (!last_try) {
+        ++halvings;
+        step = std::sqrt(step);
+        epsilon = std::max(reached / step, target);
+        continue;
       }
-    } else {
-      solve_level(problem, u, options, result.stats, &solver);
+      if (level < 2) throw;
+      problem.set_regularisation(reached, reached * problem.spec().d);
+      result.regularisation_limited_by = result.stats.last_failure;
+      break;
     }
     ++result.stats.continuation_steps;
     double q = solid_flow_rate(problem, u);
@@ -122,7 +131,10 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
     previous_q = q;
     bool settled = options.regularisation == 0.0 && level > 0 && result.flow_rate_change <= options.tolerance;
     if (settled || epsilon <= target * (1.0 + 1e-12)) break;
-    epsilon = std::max(epsilon / 10.0, target);
+    ++level;
+    halvings = 0;
+    step = kFullStep;
+    epsilon = std::max(epsilon / step, target);
   }
   return result;
 }

@@ -232,7 +232,22 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
       reduced = build_reduced(result.reduction, p, scene, H, full_laws);
       reduced.set_phi(phi_kept);
       reduced.set_regularisation(cr.epsilon, cr.epsilon * p.d);
-      solve_level(reduced, u, copt, cr.stats, &newton);
+      // Newton from the last height's state at the final ε; where it does not reach the new
+      // height's, the continuation runs again from that state (with its step control).
+      ContinuationOptions newton_only = copt;
+      if (copt.method == "auto") newton_only.method = "kinsol";
+      const Eigen::VectorXd u_start = u;
+      try {
+        solve_level(reduced, u, newton_only, cr.stats, &newton);
+      } catch (const Error& e) {
+        if (e.kind() != ErrorKind::no_solution) throw;
+        u = u_start;
+        reduced.set_phi(phi_kept);
+        const SolverStats so_far = cr.stats;
+        cr = solve_with_continuation(reduced, u, copt, &newton);
+        SolverStats total = so_far;
+        cr.stats = total += cr.stats;
+      }
     }
     result.stats = cr.stats;
     result.regularisation = cr.epsilon;

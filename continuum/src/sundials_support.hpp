@@ -69,23 +69,23 @@ struct KeptAnalysisKlu {
     S->content = new KeptAnalysisKlu{klu};
     S->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
     S->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
-    S->ops->initialize = [](SUNLinearSolver S) {
-      KeptAnalysisKlu& k = of(S);
+    S->ops->initialize = [](SUNLinearSolver self) {
+      KeptAnalysisKlu& k = of(self);
       if (k.initialised) return int(SUNLS_SUCCESS);
       k.initialised = true;
       return SUNLinSolInitialize(k.klu);
     };
-    S->ops->setup = [](SUNLinearSolver S, SUNMatrix A) { return SUNLinSolSetup(of(S).klu, A); };
-    S->ops->solve = [](SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
-      return SUNLinSolSolve(of(S).klu, A, x, b, tol);
+    S->ops->setup = [](SUNLinearSolver self, SUNMatrix J) { return SUNLinSolSetup(of(self).klu, J); };
+    S->ops->solve = [](SUNLinearSolver self, SUNMatrix J, N_Vector x, N_Vector b, realtype tol) {
+      return SUNLinSolSolve(of(self).klu, J, x, b, tol);
     };
-    S->ops->lastflag = [](SUNLinearSolver S) { return SUNLinSolLastFlag(of(S).klu); };
-    S->ops->free = [](SUNLinearSolver S) {
-      if (!S) return int(SUNLS_SUCCESS);
-      SUNLinSolFree(of(S).klu);
-      delete &of(S);
-      S->content = nullptr;
-      SUNLinSolFreeEmpty(S);
+    S->ops->lastflag = [](SUNLinearSolver self) { return SUNLinSolLastFlag(of(self).klu); };
+    S->ops->free = [](SUNLinearSolver self) {
+      if (!self) return int(SUNLS_SUCCESS);
+      SUNLinSolFree(of(self).klu);
+      delete &of(self);
+      self->content = nullptr;
+      SUNLinSolFreeEmpty(self);
       return int(SUNLS_SUCCESS);
     };
     return S;

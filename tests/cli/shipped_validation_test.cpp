@@ -46,6 +46,26 @@ INSTANTIATE_TEST_SUITE_P(PaperEndCases, ShippedValidation,
                                                                        : std::string("HighWallFriction");
                          });
 
+// Every held-out profile (data/profiles/validation) is predicted, with the fit's wall ratio and at
+// ± its standard error: the solver must reach each scene with its own q6 map. The μpw = 0.1,
+// N = 4500 map at μw = (0.897 − 0.036) μpw is where Newton once failed from ε = 1e-7 to 1e-8 (and
+// CVODE after it, in two minutes); the continuation's shorter steps reach it.
+TEST(ShippedValidation, EveryHeldOutSceneIsPredicted) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(kData + "/profiles/validation")) {
+    if (e.path().extension() != ".h5") continue;
+    ++n;
+    const auto r = run_granflow("validate " + e.path().string() + " --rheology " + kData +
+                                    "/rheology/fitted_continuum.json --json",
+                                false);
+    ASSERT_EQ(r.exit_code, 0) << e.path() << ": " << r.output;
+    const nlohmann::json j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["outcome"], "flowing") << e.path();
+    EXPECT_TRUE(j["flow_rate_wall_error"].is_number()) << e.path();
+  }
+  EXPECT_GE(n, 3u);
+}
+
 // The training set of `make rheology`: the steady paper-scale runs and their N and β variations.
 std::string training_profiles() {
   std::vector<std::string> paths;

@@ -5,6 +5,10 @@
 // recorded; ε is then divided by ten. With `regularisation` = 0 the continuation stops when the
 // flow rate changes by less than the tolerance between two levels, so the last change is the
 // answer's own regularisation error; a given `regularisation` is the final ε instead.
+// Step control: a level Newton does not reach from the last one is retried in shorter steps
+// (ε_prev/ε = √10, 10^¼, 10^⅛), then by the method's fallback; past the first two levels a
+// level no solver reaches leaves the last level reached as the answer, with the reason in
+// regularisation_limited_by and its flow-rate change as the regularisation error.
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
@@ -30,7 +34,7 @@ struct ContinuationResult {
   double epsilon = 0.0;             // final ε
   double flow_rate = 0.0;           // ∫∫ φ u dy dz on the solved grid
   double flow_rate_change = 0.0;    // |Q(ε_last) − Q(ε_previous)| / |Q(ε_last)|; 0 with one level
-  std::string regularisation_limited_by;  // method "cvode": why ε could not be driven lower ("" if it could)
+  std::string regularisation_limited_by;  // why ε could not be driven lower ("" if it could)
   SolverStats stats;
 };
 

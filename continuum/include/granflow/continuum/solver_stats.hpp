@@ -17,6 +17,22 @@ struct SolverStats {
   std::string last_failure;        // why the last solver that gave up did ("" if none did)
 };
 
+// The counters of two solves of one prediction together (b's method and failure are the later).
+inline SolverStats& operator+=(SolverStats& a, const SolverStats& b) {
+  a.newton_iterations += b.newton_iterations;
+  a.jacobian_evaluations += b.jacobian_evaluations;
+  a.residual_evaluations += b.residual_evaluations;
+  a.linear_setups += b.linear_setups;
+  a.time_steps += b.time_steps;
+  a.kinsol_failures += b.kinsol_failures;
+  a.continuation_steps += b.continuation_steps;
+  a.phi_iterations += b.phi_iterations;
+  if (a.method.empty()) a.method = b.method;
+  else if (!b.method.empty() && a.method.find(b.method) == std::string::npos) a.method += "+" + b.method;
+  if (!b.last_failure.empty()) a.last_failure = b.last_failure;
+  return a;
+}
+
 // A steady solve is converged when max_c |r_c| / (ρp φ_c g sin β) ≤ tolerance (the residual
 // relative to the local weight of the material).
 struct SteadyTolerance {
