@@ -85,7 +85,7 @@ std::string history_figure(const std::vector<HistoryRun>& runs, const std::strin
   }
   std::ostringstream s;
   s << "set multiplot layout 2,1 title 'flow history (thick: averaged sets, dot: steady-state test passed)'\n"
-    << "set key outside right top font ',9'\nset xlabel 'time since the tilt (d/g)^{1/2}'\n"
+    << "set rmargin at screen 0.8\nset key at screen 0.99, screen 0.92 right top font ',9'\nset xlabel 'time since the tilt (d/g)^{1/2}'\n"
     << "set ylabel 'mass-averaged v_x / (g d)^{1/2}'\nplot " << plot[0].str() << "\n"
     << "unset key\nset ylabel 'kinetic energy per particle / m g d'\nplot " << plot[1].str() << "\n"
     << "unset multiplot\n";
