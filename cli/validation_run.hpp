@@ -23,6 +23,9 @@ struct ValidationRun {
   // The DEM flow rate's own standard error over its sets, relative: s(Q_set) / (√n Q̄_set)
   // (NaN with fewer than two sets) — how well the DEM itself knows the number compared with.
   double flow_rate_dem_error = NAN;
+  // The flow-rate error with the continuum's μw set to the profile's own (NaN where that is
+  // undefined): what the rheology alone misses, the wall law's share taken out.
+  double flow_rate_error_own_wall = NAN;
   continuum::Prediction prediction;
   continuum::ValidationReport report;
   std::string failure;  // the demo's tables: why no steady state was found ("" = a prediction)

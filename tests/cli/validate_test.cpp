@@ -94,12 +94,24 @@ TEST(Validate, WallRatioErrorIsCarriedToTheFlowRate) {
   const double e1 = narrow["flow_rate_wall_error"].get<double>(), e2 = wide["flow_rate_wall_error"].get<double>();
   EXPECT_GT(e1, 0.0);
   EXPECT_NEAR(e2 / e1, 2.0, 0.2);
+  // The flow-rate error with the profile's own μw is the error of a rheology file whose wall ratio
+  // is the profile's own; with the shipped ratio (another one) the error differs.
+  std::ifstream in(shipped);
+  nlohmann::json own_wall = nlohmann::json::parse(in);
+  own_wall["wall_friction_ratio"]["value"] = own_ratio;
+  std::ofstream(dir.file("own_wall.json")) << own_wall.dump();
+  Result same = run("validate " + profiles + " --rheology " + dir.file("own_wall.json") + " --json", false);
+  ASSERT_EQ(same.exit_code, 0) << same.output;
+  const double own_error = narrow["flow_rate_error_own_wall"].get<double>();
+  EXPECT_NEAR(own_error, nlohmann::json::parse(same.output)["flow_rate_rel_error"].get<double>(), 1e-9);
+  EXPECT_GT(std::abs(own_error - narrow["flow_rate_rel_error"].get<double>()), 1e-3);
   // The frictionless-wall profile has no sliding wall bins: neither number exists.
   Result r = run("validate " + kProfiles + " --rheology " + shipped + " --json", false);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(r.output);
   EXPECT_TRUE(j["dem_wall_friction"].is_null());
   EXPECT_TRUE(j["flow_rate_wall_error"].is_null());
+  EXPECT_TRUE(j["flow_rate_error_own_wall"].is_null());
 }
 
 TEST(Fit, ProfilesWrittenByTheDemMeasurementFitEndToEnd) {
