@@ -129,7 +129,10 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
       options.progress(s.str());
     }
     previous_q = q;
-    bool settled = options.regularisation == 0.0 && level > 0 && result.flow_rate_change <= options.tolerance;
+    // Settled: the flow rate changed by less than the tolerance over a full step of ε (a shortened
+    // step's smaller change would say so too early).
+    bool settled = options.regularisation == 0.0 && level > 0 && halvings == 0 &&
+                   result.flow_rate_change <= options.tolerance;
     if (settled || epsilon <= target * (1.0 + 1e-12)) break;
     ++level;
     halvings = 0;

@@ -54,7 +54,9 @@ struct Vector {
 // solver at every KINSol/CVodeInit call, and SUNDIALS' KLU then orders (AMD) and factors from
 // scratch with partial pivoting. The Jacobian's pattern never changes here, so only the first
 // initialisation is passed on: later setups refactor with the kept ordering and pivots, and KLU
-// factors afresh by itself when its reciprocal-condition estimate falls below ε^(2/3).
+// factors afresh by itself when its reciprocal-condition estimate falls below ε^(2/3). A setup
+// that fails with the kept pivots (a zero pivot; SUNDIALS' KLU then stays unusable) is retried
+// once from a fresh analysis.
 struct KeptAnalysisKlu {
   SUNLinearSolver klu;
   bool initialised = false;
@@ -75,7 +77,12 @@ struct KeptAnalysisKlu {
       k.initialised = true;
       return SUNLinSolInitialize(k.klu);
     };
-    S->ops->setup = [](SUNLinearSolver self, SUNMatrix J) { return SUNLinSolSetup(of(self).klu, J); };
+    S->ops->setup = [](SUNLinearSolver self, SUNMatrix J) {
+      SUNLinearSolver inner = of(self).klu;
+      const int flag = SUNLinSolSetup(inner, J);
+      if (flag == SUNLS_SUCCESS || SUNLinSolInitialize(inner) != SUNLS_SUCCESS) return flag;
+      return SUNLinSolSetup(inner, J);
+    };
     S->ops->solve = [](SUNLinearSolver self, SUNMatrix J, N_Vector x, N_Vector b, realtype tol) {
       return SUNLinSolSolve(of(self).klu, J, x, b, tol);
     };

@@ -368,6 +368,9 @@ void CrossSectionAccumulator::for_each_sum(Self& a, Visit&& visit) {
 void CrossSectionAccumulator::save(io::Hdf5Writer& out, const std::string& group) const {
   out.attribute(group, "samples", static_cast<std::int64_t>(samples_));
   for_each_sum(*this, [&](const char* name, const double* data, std::size_t rows, std::size_t cols) {
+    // A set resumed from a checkpoint without wall sums has only part of them: none are written,
+    // so that a later resume knows it too.
+    if (std::string(name) == "wall_traction" && !wall_complete_) return;
     out.write(group + "/" + name, std::vector<double>(data, data + rows * cols), cols);
   });
 }
@@ -376,8 +379,8 @@ void CrossSectionAccumulator::load(const io::Hdf5Reader& in, const std::string& 
   reset();
   samples_ = static_cast<std::size_t>(in.read_integer(group, "samples"));
   for_each_sum(*this, [&](const char* name, double* data, std::size_t rows, std::size_t cols) {
-    if (std::string(name) == "wall_traction" && rows > 0 && !in.has(group + "/" + name)) {
-      wall_complete_ = false;  // a checkpoint from before the wall tractions were kept
+    if (std::string(name) == "wall_traction" && !in.has(group + "/" + name)) {
+      wall_complete_ = rows == 0;  // a checkpoint from before the wall tractions were kept
       return;
     }
     std::vector<double> values = in.read_doubles(group + "/" + name);

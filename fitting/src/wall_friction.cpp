@@ -17,22 +17,24 @@ void WallBins::add(const io::Profiles& p, const std::string& source) {
   const double mu_pw = p.scene.channel.wall_friction;
   const Eigen::Index ny = Eigen::Index(p.ny()), nz = Eigen::Index(p.nz());
   if (mu_pw < kMinWallFriction || nz < 2) return;
+  const auto traction = p.wall_mean.find("shear_stress");
+  const bool contacts = traction != p.wall_mean.end();
   for (const char* name : {"phi", "vx", "stress_xz"})
-    if (!p.mean.count(name)) throw Error(source + ": has no /mean/" + std::string(name) + "; the wall friction needs phi, vx and stress_xz");
+    if (!p.mean.count(name) && !(contacts && std::string(name) == "stress_xz"))
+      throw Error(source + ": has no /mean/" + std::string(name) +
+                  "; the wall friction needs phi, vx and the wall tractions or stress_xz");
   const io::SectionMap& phi = p.mean.at("phi");
   const io::SectionMap& vx = p.mean.at("vx");
-  const io::SectionMap& sxz = p.mean.at("stress_xz");
   const double dy = ny > 1 ? p.y[1] - p.y[0] : p.scene.measure.bin_dy;
   const io::SectionMap P_h = hydrostatic_pressure(p);
   const double v_max = vx.unaryExpr([](double v) { return std::isfinite(v) ? v : 0.0; }).maxCoeff();
-  const auto traction = p.wall_mean.find("shear_stress");
-  const bool contacts = traction != p.wall_mean.end();
   for (auto [wall, next, side] : {std::tuple<Eigen::Index, Eigen::Index, Eigen::Index>{0, 1, 0}, {nz - 1, nz - 2, 1}}) {
     const double H = free_surface_height(p.y, phi.col(wall), dy);
     for (Eigen::Index i = 0; i < ny; ++i) {
       if (!(phi(i, wall) >= kMaterial) || !(vx(i, wall) >= kSlidingFraction * v_max)) continue;
       if (p.y[i] < kEdgeExclusion || H - p.y[i] < kEdgeExclusion) continue;
-      const double tau = contacts ? traction->second(i, side) : 1.5 * sxz(i, wall) - 0.5 * sxz(i, next);
+      const double tau = contacts ? traction->second(i, side)
+                                  : 1.5 * p.mean.at("stress_xz")(i, wall) - 0.5 * p.mean.at("stress_xz")(i, next);
       if (!std::isfinite(tau)) continue;
       wall_stress.push_back(std::abs(tau));
       coulomb_stress.push_back(mu_pw * P_h(i, wall));

@@ -169,6 +169,15 @@ TEST(CoarseGrain, WallContactsGiveTheWallTractionsOfTheirContactPointsBin) {
   const SetFields without = resumed.finish();
   EXPECT_TRUE(without.wall.empty());
   EXPECT_TRUE(without.maps.at("stress_xz").isApprox(s.maps.at("stress_xz")));
+  // Its next checkpoint leaves the partial wall sums out, so a second resume still goes without.
+  {
+    io::Hdf5Writer again(dir.file("again.h5"), "test", 1);
+    resumed.save(again, "/set");
+    again.close();
+  }
+  CrossSectionAccumulator twice(grid, options_for({"stress_xz"}));
+  twice.load(io::Hdf5Reader(dir.file("again.h5"), "test", 1), "/set");
+  EXPECT_TRUE(twice.finish().wall.empty());
   resumed.load(io::Hdf5Reader(dir.file("now.h5"), "test", 1), "/set");
   EXPECT_TRUE(resumed.finish().wall.at("shear_stress") == tau);
 }

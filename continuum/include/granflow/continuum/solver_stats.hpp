@@ -1,5 +1,6 @@
 #pragma once
 // Counters of the SUNDIALS solves behind one prediction, and the convergence target of a solve.
+#include <algorithm>
 #include <string>
 
 namespace granflow::continuum {
@@ -27,8 +28,12 @@ inline SolverStats& operator+=(SolverStats& a, const SolverStats& b) {
   a.kinsol_failures += b.kinsol_failures;
   a.continuation_steps += b.continuation_steps;
   a.phi_iterations += b.phi_iterations;
-  if (a.method.empty()) a.method = b.method;
-  else if (!b.method.empty() && a.method.find(b.method) == std::string::npos) a.method += "+" + b.method;
+  for (std::size_t begin = 0; begin < b.method.size();) {  // b's "kinsol+cvode" part by part
+    std::size_t end = std::min(b.method.find('+', begin), b.method.size());
+    const std::string part = b.method.substr(begin, end - begin);
+    if (("+" + a.method + "+").find("+" + part + "+") == std::string::npos) a.method += (a.method.empty() ? "" : "+") + part;
+    begin = end + 1;
+  }
   if (!b.last_failure.empty()) a.last_failure = b.last_failure;
   return a;
 }
