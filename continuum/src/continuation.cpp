@@ -118,6 +118,7 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
       break;
     }
     ++result.stats.continuation_steps;
+    const double taken = level > 0 ? result.epsilon / epsilon : kFullStep;  // ε_prev/ε of this step
     double q = solid_flow_rate(problem, u);
     result.epsilon = epsilon;
     result.flow_rate = q;
@@ -129,14 +130,14 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
       options.progress(s.str());
     }
     previous_q = q;
-    // Settled: the flow rate changed by less than the tolerance over a full step of ε (a shortened
-    // step's smaller change would say so too early).
-    bool settled = options.regularisation == 0.0 && level > 0 && halvings == 0 &&
-                   result.flow_rate_change <= options.tolerance;
+    // Settled: the flow rate changes by less than the tolerance per decade of ε. A change linear in
+    // ε is, over a step ε_prev/ε = f, (1 − 1/f)/(1 − 1/10) of a decade's: scaled back to a decade.
+    const double per_decade = result.flow_rate_change * (1.0 - 1.0 / kFullStep) / (1.0 - 1.0 / taken);
+    bool settled = options.regularisation == 0.0 && level > 0 && per_decade <= options.tolerance;
     if (settled || epsilon <= target * (1.0 + 1e-12)) break;
     ++level;
     halvings = 0;
-    step = kFullStep;
+    step = std::min(kFullStep, step * step);  // a shortened step grows back towards a decade
     epsilon = std::max(epsilon / step, target);
   }
   return result;

@@ -6,9 +6,10 @@
 // flow rate changes by less than the tolerance between two levels, so the last change is the
 // answer's own regularisation error; a given `regularisation` is the final ε instead.
 // Step control: a level Newton does not reach from the last one is retried in shorter steps
-// (ε_prev/ε = √10, 10^¼, 10^⅛), then by the method's fallback; past the first two levels a
-// level no solver reaches leaves the last level reached as the answer, with the reason in
-// regularisation_limited_by and its flow-rate change as the regularisation error.
+// (ε_prev/ε = √10, 10^¼, 10^⅛), then by the method's fallback; a shortened step grows back
+// (squared) after each level reached, and its flow-rate change is scaled to a decade before the
+// settling test. Past the first two levels a level no solver reaches leaves the last level
+// reached as the answer, with the reason in regularisation_limited_by.
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
