@@ -61,9 +61,10 @@ TEST(ShippedValidation, EveryHeldOutSceneIsPredicted) {
     ASSERT_EQ(r.exit_code, 0) << e.path() << ": " << r.output;
     const nlohmann::json j = nlohmann::json::parse(r.output);
     EXPECT_EQ(j["outcome"], "flowing") << e.path();
-    EXPECT_TRUE(j["flow_rate_wall_error"].is_number()) << e.path();
+    // The ± μw solves ran wherever the walls carry a measurable stress (μpw ≥ 0.01).
+    EXPECT_EQ(j["flow_rate_wall_error"].is_number(), j["dem_wall_friction"].is_number()) << e.path();
   }
-  EXPECT_GE(n, 3u);
+  EXPECT_GE(n, 4u);
 }
 
 // The training set of `make rheology`: the steady paper-scale runs and their N and β variations.
