@@ -129,7 +129,7 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
 
   dem::ProfileRunOptions run;
   run.threads = options.threads;
-  run.checkpoint_path = options.output_path + ".checkpoint.h5";
+  run.checkpoint_path = dem::checkpoint_path_for(options.output_path);
   run.checkpoint_every = options.checkpoint_every;
   run.resume = options.resume;
   run.progress = progress_reporter(options.log_every);

@@ -42,8 +42,7 @@ std::vector<io::Field> read_fields(const std::vector<std::string>& paths, std::s
 // (NAME.checkpoint.h5), with the times counted from the tilt.
 HistoryRun history_of(const std::string& path) {
   HistoryRun h;
-  const std::string checkpoint = ".checkpoint.h5";
-  if (path.size() > checkpoint.size() && path.compare(path.size() - checkpoint.size(), checkpoint.size(), checkpoint) == 0) {
+  if (!dem::profiles_path_of_checkpoint(path).empty()) {
     const dem::RunStatus s = dem::read_run_status(path);
     h.label = run_label(s.scene) + " (" + s.stage + ")";
     const double tilt = s.tilt_time;

@@ -24,10 +24,9 @@ void print_status(const std::vector<std::string>& paths) {
               "steady at", "wait left", "vx", "vx -W", "drift v", "drift K", "wall");
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const dem::RunStatus& s = runs[r];
-    std::string name = std::filesystem::path(paths[r]).filename().string();
-    const std::string suffix = ".h5.checkpoint.h5";
-    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
-      name.resize(name.size() - suffix.size());
+    // The run's name: its profiles file's stem (the checkpoint's own name if it is not named as one).
+    const std::string profiles = dem::profiles_path_of_checkpoint(paths[r]);
+    const std::string name = std::filesystem::path(profiles.empty() ? paths[r] : profiles).stem().string();
     const std::string sets = std::to_string(s.sets_done) + "/" + std::to_string(s.scene.run.sets);
     std::printf("%-44s %-10s %8.1f %8s %5s %9s %9s %8s %8s %7s %7s %8s\n", name.c_str(), s.stage.c_str(), s.time,
                 table_cell(s.time - s.tilt_time, "%.1f").c_str(), sets.c_str(),

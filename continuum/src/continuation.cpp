@@ -52,6 +52,12 @@ void steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, const Cont
 
 }  // namespace
 
+ContinuationOptions newton_first(const ContinuationOptions& options) {
+  ContinuationOptions newton = options;
+  if (options.method == "auto") newton.method = "kinsol";
+  return newton;
+}
+
 double solid_flow_rate(const MomentumBalance& problem, const Eigen::VectorXd& u) {
   const auto& g = problem.grid();
   double q = 0.0;
@@ -88,8 +94,7 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
   // Step control (continuation.hpp): Newton alone on shorter steps, then the method's fallback.
   constexpr double kFullStep = 10.0;
   constexpr int kStepHalvings = 3;
-  ContinuationOptions newton_only = options;
-  if (options.method == "auto") newton_only.method = "kinsol";
+  const ContinuationOptions newton_only = newton_first(options);
   double epsilon = std::max(options.epsilon_start, target);
   double previous_q = 0.0, step = kFullStep;
   int halvings = 0;

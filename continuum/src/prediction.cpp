@@ -234,11 +234,9 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
       reduced.set_regularisation(cr.epsilon, cr.epsilon * p.d);
       // Newton from the last height's state at the final ε; where it does not reach the new
       // height's, the continuation runs again from that state (with its step control).
-      ContinuationOptions newton_only = copt;
-      if (copt.method == "auto") newton_only.method = "kinsol";
       const Eigen::VectorXd u_start = u;
       try {
-        solve_level(reduced, u, newton_only, cr.stats, &newton);
+        solve_level(reduced, u, newton_first(copt), cr.stats, &newton);
       } catch (const Error& e) {
         if (e.kind() != ErrorKind::no_solution) throw;
         u = u_start;

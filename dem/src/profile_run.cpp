@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <string_view>
 #include <vector>
 
 #include "granflow/dem/checkpoint.hpp"
@@ -81,22 +82,25 @@ struct RunState {
 };
 
 // What a resumed run may change (profile_run.hpp): the wait for the steady state always, the
-// averaging windows (run.sets, run.set_time, run.sample_interval) while no set has started.
-void require_resumable(const std::optional<io::Scene>& checkpointed, const std::string& stage,
+// averaging windows (run.sets, run.set_time, run.sample_interval) while no set has started, and
+// once the sets have started their number, up from the sets done (more consecutive windows of the
+// same set_time and sample_interval: the measurement a longer run would have made).
+void require_resumable(const std::optional<io::Scene>& checkpointed, const RunState& state,
                        const io::Scene& scene, const std::string& path) {
-  const bool measuring = stage == "measuring";
+  const bool measuring = state.stage == "measuring";
   std::optional<io::Scene> allowed = checkpointed;
   if (allowed) {
     allowed->run.max_steady_wait = scene.run.max_steady_wait;
+    if (!measuring || scene.run.sets >= std::int64_t(state.next_set)) allowed->run.sets = scene.run.sets;
     if (!measuring) {
-      allowed->run.sets = scene.run.sets;
       allowed->run.set_time = scene.run.set_time;
       allowed->run.sample_interval = scene.run.sample_interval;
     }
   }
   if (!allowed || io::scene_to_toml(*allowed) != io::scene_to_toml(scene))
     throw Error(path + ": the checkpoint is of a different scene" +
-                (measuring ? " (only run.max_steady_wait may change once the sets have started)"
+                (measuring ? " (once the sets have started only run.max_steady_wait may change, and run.sets grow from the " +
+                                 std::to_string(state.next_set) + " done)"
                            : " (only run.max_steady_wait, run.sets, run.set_time and run.sample_interval may change)"));
 }
 
@@ -129,7 +133,7 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
       throw Error(options.checkpoint_path + ": no checkpoint to resume from");
     LoadedCheckpoint loaded = read_checkpoint(options.checkpoint_path, options.threads);
     state = RunState::from(loaded.labels, options.checkpoint_path);
-    require_resumable(loaded.scene, state.stage, scene, options.checkpoint_path);
+    require_resumable(loaded.scene, state, scene, options.checkpoint_path);
     sim.emplace(std::move(loaded.simulation));
     io::Hdf5Reader in(options.checkpoint_path, kCheckpointFormat, kCheckpointVersion);
     history.load(in);
@@ -283,6 +287,22 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   p.history = history.series();
   record_set_trend(p);  // a transient that passed the steady-state test shows here
   return p;
+}
+
+namespace {
+constexpr std::string_view kCheckpointSuffix = ".checkpoint.h5";
+}
+
+std::string checkpoint_path_for(const std::string& profiles_path) {
+  std::string path = profiles_path;
+  path.append(kCheckpointSuffix);
+  return path;
+}
+
+std::string profiles_path_of_checkpoint(const std::string& checkpoint_path) {
+  const std::string_view path = checkpoint_path;
+  if (path.size() <= kCheckpointSuffix.size() || !path.ends_with(kCheckpointSuffix)) return "";
+  return std::string(path.substr(0, path.size() - kCheckpointSuffix.size()));
 }
 
 RunStatus read_run_status(const std::string& checkpoint_path, const SteadyStateCriterion& criterion) {

@@ -108,10 +108,11 @@ TEST(DemCommand, ResumeBeforeTheSetsMayChangeThem) {
   EXPECT_EQ(p.set_flow_rate.size(), 3);
   EXPECT_DOUBLE_EQ(p.measurement.at("set_time"), 0.3);
 
-  // Now measured: the sets are fixed, and the law never changes.
+  // Now measured: the set length is fixed, the sets only grow, and the law never changes.
   const Result fixed = granflow("dem " + scene_path + " -o " + out + " --threads 1 --resume");
   EXPECT_EQ(fixed.exit_code, 1);
-  EXPECT_THAT(fixed.output, HasSubstr("only run.max_steady_wait may change once the sets have started"));
+  EXPECT_THAT(fixed.output, HasSubstr("once the sets have started only run.max_steady_wait may change, and "
+                                      "run.sets grow from the 3 done"));
   std::string other_law = changed;
   other_law.replace(other_law.find("count = 120"), 11, "count = 121");
   std::ofstream(folder.file("other.toml")) << other_law;

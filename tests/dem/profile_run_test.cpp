@@ -207,8 +207,8 @@ TEST(ProfileRun, AResumedTransientWithALongerWaitWaitsAgainBeforeMeasuring) {
 }
 
 // The resume rule belongs to the run, not to the command line: once the sets have started only the
-// wait may change; another law, or more sets, is refused with the message naming what may change;
-// a missing checkpoint is named.
+// wait may change and the sets grow; another law, another set length or fewer sets than done is
+// refused with the message naming what may change; a missing checkpoint is named.
 TEST(ProfileRun, AResumedRunRefusesAnotherScene) {
   granflow::testing::ScratchFolder dir;
   auto [scene, options] = never_steady_run(dir, 1.0);
@@ -222,8 +222,10 @@ TEST(ProfileRun, AResumedRunRefusesAnotherScene) {
   options.resume = false;
   run_profiles(scene, options);  // finished: stage "measuring", all sets done
   options.resume = true;
-  const std::string only_wait = " (only run.max_steady_wait may change once the sets have started)";
-  for (auto change : {+[](io::Scene& s) { s.channel.wall_friction = 0.1; }, +[](io::Scene& s) { s.run.sets = 3; }}) {
+  const std::string only_wait =
+      " (once the sets have started only run.max_steady_wait may change, and run.sets grow from the 2 done)";
+  for (auto change : {+[](io::Scene& s) { s.channel.wall_friction = 0.1; }, +[](io::Scene& s) { s.run.sets = 1; },
+                      +[](io::Scene& s) { s.run.set_time = 2.0; }}) {
     io::Scene other = scene;
     change(other);
     try {
@@ -233,6 +235,43 @@ TEST(ProfileRun, AResumedRunRefusesAnotherScene) {
       EXPECT_EQ(std::string(e.what()), options.checkpoint_path + ": the checkpoint is of a different scene" + only_wait);
     }
   }
+}
+
+// A finished run resumed with more sets continues its measurement: its profiles, set flow rates and
+// history are those of the run made with that many sets from the start (one thread: bit for bit).
+TEST(ProfileRun, AFinishedRunResumedWithMoreSetsEqualsTheLongerRun) {
+  granflow::testing::ScratchFolder dir;
+  auto [scene, options] = never_steady_run(dir, 1.0);
+  run_profiles(scene, options);  // two sets
+  scene.run.sets = 3;
+  options.resume = true;
+  const io::Profiles extended = run_profiles(scene, options);
+
+  granflow::testing::ScratchFolder other;
+  ProfileRunOptions straight = options;
+  straight.resume = false;
+  straight.checkpoint_path = other.file("run.ckpt.h5");
+  const io::Profiles longer = run_profiles(scene, straight);
+  ASSERT_EQ(extended.set_flow_rate.size(), 3);
+  EXPECT_TRUE(extended.set_flow_rate == longer.set_flow_rate);
+  EXPECT_EQ(extended.measurement.at("measurement_start"), longer.measurement.at("measurement_start"));
+  for (const auto& [name, map] : longer.mean) {
+    const io::SectionMap& mine = extended.mean.at(name);
+    for (Eigen::Index i = 0; i < map.size(); ++i) {
+      const double a = map.data()[i], b = mine.data()[i];
+      EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << name << " " << a << " " << b;
+    }
+  }
+  for (const auto& [name, series] : longer.history) EXPECT_TRUE(extended.history.at(name) == series) << name;
+}
+
+// A run's checkpoint is named after its profiles file, and a checkpoint's name leads back to it
+// (granflow status names runs by it, plot history tells checkpoints from profiles files by it).
+TEST(ProfileRun, ACheckpointIsNamedAfterItsProfilesFile) {
+  EXPECT_EQ(checkpoint_path_for("runs/a.h5"), "runs/a.h5.checkpoint.h5");
+  EXPECT_EQ(profiles_path_of_checkpoint(checkpoint_path_for("runs/a.h5")), "runs/a.h5");
+  EXPECT_EQ(profiles_path_of_checkpoint("runs/a.h5"), "");
+  EXPECT_EQ(profiles_path_of_checkpoint(".checkpoint.h5"), "");
 }
 
 // read_run_status reports a checkpoint as the run left it: stage, sets done, the times, the wait

@@ -39,6 +39,10 @@ struct ContinuationResult {
   SolverStats stats;
 };
 
+// The options with "auto" narrowed to its first method, Newton (KINSOL): how a shortened step,
+// or a new height from the last one's state, is tried before the fallback.
+ContinuationOptions newton_first(const ContinuationOptions& options);
+
 // ∫∫ φ u dy dz over the problem's grid
 double solid_flow_rate(const MomentumBalance& problem, const Eigen::VectorXd& u);
 

@@ -17,8 +17,10 @@
 // checkpoint_every of simulated time and at every stage end; a resumed run continues exactly
 // (bit-identical with one thread). A run that measured a transient (step 2 ran out of wait),
 // resumed with a longer max_steady_wait, goes back to step 2 from its last state and drops those
-// sets. A resumed run may change only run.max_steady_wait and, before its first set starts,
-// run.sets, run.set_time and run.sample_interval; any other change of the scene is refused.
+// sets. A resumed run may change only run.max_steady_wait, before its first set starts run.sets,
+// run.set_time and run.sample_interval, and after it run.sets up from the sets done (a finished
+// run resumed with more sets continues its measurement: the same profiles as one run with that
+// many sets); any other change of the scene is refused.
 // Snapshots, when asked for, do not change the run.
 #include <cmath>
 #include <functional>
@@ -52,6 +54,11 @@ struct ProfileRunOptions {
 };
 
 io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& options);
+
+// A run writing PROFILES.h5 keeps its checkpoint beside it as PROFILES.h5.checkpoint.h5.
+std::string checkpoint_path_for(const std::string& profiles_path);
+// The profiles path a checkpoint belongs to; "" when the path is not named as a checkpoint.
+std::string profiles_path_of_checkpoint(const std::string& checkpoint_path);
 
 // Where a checkpointed run is (granflow status): its stage and times from the checkpoint's labels,
 // and the steady-state test of steady_state.hpp on the last run.steady_window of its history.
