@@ -22,6 +22,22 @@ io::Scene small_scene(double beta_deg, long count, double set_time, long sets) {
                          "small.toml");
 }
 
+// Two runs that must agree bit for bit (one thread): every mean map (NaN where both are NaN),
+// the flow history observation for observation, and the sets' flow rates.
+void expect_identical_runs(const io::Profiles& expected, const io::Profiles& actual) {
+  ASSERT_EQ(actual.mean.size(), expected.mean.size());
+  for (const auto& [name, map] : expected.mean) {
+    const io::SectionMap& other = actual.mean.at(name);
+    for (Eigen::Index i = 0; i < map.size(); ++i) {
+      const double a = map.data()[i], b = other.data()[i];
+      EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << name << " " << a << " " << b;
+    }
+  }
+  ASSERT_EQ(actual.history.size(), expected.history.size());
+  for (const auto& [name, series] : expected.history) EXPECT_TRUE(actual.history.at(name) == series) << name;
+  EXPECT_TRUE(actual.set_flow_rate == expected.set_flow_rate);
+}
+
 // ∫_y^top φ dy′ on the bin centres' grid (midpoint rule over the bins above y).
 double load_above(const io::Profiles& p, std::size_t i, std::size_t k) {
   const double dy = p.scene.measure.bin_dy;
@@ -145,18 +161,9 @@ TEST(ProfileRun, AResumedRunEqualsTheUninterruptedOne) {
   options.progress = {};
   options.resume = true;
   io::Profiles resumed = run_profiles(scene, options);
-  ASSERT_EQ(resumed.mean.size(), whole.mean.size());
-  for (const auto& [name, map] : whole.mean) {
-    const io::SectionMap& other = resumed.mean.at(name);
-    for (Eigen::Index i = 0; i < map.size(); ++i) {
-      double a = map.data()[i], b = other.data()[i];
-      EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << name << " " << a << " " << b;
-    }
-  }
   // The flow history survives the crash too: the same series, observation for observation.
   ASSERT_EQ(resumed.history.size(), 3u);
-  for (const auto& [name, series] : whole.history) EXPECT_TRUE(resumed.history.at(name) == series) << name;
-  EXPECT_TRUE(resumed.set_flow_rate == whole.set_flow_rate);
+  expect_identical_runs(whole, resumed);
 }
 
 // A checkpointed two-set run of the small channel that never passes the steady-state test (every
@@ -253,16 +260,8 @@ TEST(ProfileRun, AFinishedRunResumedWithMoreSetsEqualsTheLongerRun) {
   straight.checkpoint_path = other.file("run.ckpt.h5");
   const io::Profiles longer = run_profiles(scene, straight);
   ASSERT_EQ(extended.set_flow_rate.size(), 3);
-  EXPECT_TRUE(extended.set_flow_rate == longer.set_flow_rate);
   EXPECT_EQ(extended.measurement.at("measurement_start"), longer.measurement.at("measurement_start"));
-  for (const auto& [name, map] : longer.mean) {
-    const io::SectionMap& mine = extended.mean.at(name);
-    for (Eigen::Index i = 0; i < map.size(); ++i) {
-      const double a = map.data()[i], b = mine.data()[i];
-      EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << name << " " << a << " " << b;
-    }
-  }
-  for (const auto& [name, series] : longer.history) EXPECT_TRUE(extended.history.at(name) == series) << name;
+  expect_identical_runs(longer, extended);
 }
 
 // A run's checkpoint is named after its profiles file, and a checkpoint's name leads back to it
@@ -340,15 +339,7 @@ TEST(ProfileRun, ARunFromTheSettledChannelEqualsTheRunThatSettlesIt) {
   settle_untilted(bed, SettleOptions{});
   options.settled = &bed;
   const io::Profiles from_bed = run_profiles(scene, options);
-  ASSERT_EQ(from_bed.mean.size(), whole.mean.size());
-  for (const auto& [name, map] : whole.mean) {
-    const io::SectionMap& other = from_bed.mean.at(name);
-    for (Eigen::Index i = 0; i < map.size(); ++i) {
-      const double a = map.data()[i], b = other.data()[i];
-      EXPECT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << name << " " << a << " " << b;
-    }
-  }
-  for (const auto& [name, series] : whole.history) EXPECT_TRUE(from_bed.history.at(name) == series) << name;
+  expect_identical_runs(whole, from_bed);
   EXPECT_EQ(from_bed.measurement.at("tilt_time"), whole.measurement.at("tilt_time"));
 
   io::Scene rough = scene;
