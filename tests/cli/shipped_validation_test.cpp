@@ -64,7 +64,7 @@ TEST(ShippedValidation, EveryHeldOutSceneIsPredicted) {
     // The ± μw solves ran wherever the walls carry a measurable stress (μpw ≥ 0.01).
     EXPECT_EQ(j["flow_rate_wall_error"].is_number(), j["dem_wall_friction"].is_number()) << e.path();
   }
-  EXPECT_GE(n, 4u);
+  EXPECT_GE(n, 5u);  // μpw = 0.01, 0.05, 0.1, N = 3000 and β = 26°
 }
 
 // The training set of `make rheology`: the steady paper-scale runs and their N and β variations.

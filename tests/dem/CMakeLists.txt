@@ -21,3 +21,4 @@ add_dependencies(lammps_engine_test granflow)
 # Labelled slow: each runs both engines on 16 shared settled beds (minutes; lammps_agreement.hpp).
 granflow_test(lammps_agreement_test SOURCES lammps_agreement_test.cpp LIBS granflow_dem SLOW)
 granflow_test(lammps_agreement_slow_test SOURCES lammps_agreement_slow_test.cpp LIBS granflow_dem SLOW)
+granflow_test(shipped_wall_traction_test SOURCES shipped_wall_traction_test.cpp LIBS granflow_dem)
