@@ -94,7 +94,7 @@ std::string history_figure(const std::vector<HistoryRun>& runs, const std::strin
 }
 
 std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, const std::string& folder) {
-  GnuplotFigure fig(1400, 420);
+  GnuplotFigure fig(1400, 540);
   std::ostringstream plot[4];
   const char* panels[4] = {"v_x", "{/Symbol f}", "q_6", "n"};
   for (std::size_t r = 0; r < runs.size(); ++r) {
@@ -121,11 +121,13 @@ std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, cons
     }
   }
   std::ostringstream s;
-  s << "set multiplot layout 1,4 title 'centre-line profiles (points: DEM, lines: continuum)'\n"
-    << "set ylabel 'y/d'\nset key top right font ',8'\n";
+  s << "set multiplot layout 1,4 margins 0.05,0.98,0.3,0.92 spacing 0.05 title 'centre-line profiles (points: DEM, "
+       "lines: continuum)'\n"
+    << "set ylabel 'y/d'\nunset key\n";
   s << "set format x '%.3g'\nset xtics font ',8'\n";
   for (int c = 0; c < 4; ++c) {
-    if (c == 1) s << "unset key\n";
+    // One key for all panels, below them (the panels leave no room for seven runs).
+    if (c == 3) s << "set key at screen 0.5, screen 0.02 center bottom font ',9'\n";
     s << "set xlabel '" << panels[c] << "'\nplot " << plot[c].str() << "\n";
   }
   s << "unset multiplot\n";
