@@ -126,8 +126,10 @@ std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, cons
     << "set ylabel 'y/d'\nunset key\n";
   s << "set format x '%.3g'\nset xtics font ',8'\n";
   for (int c = 0; c < 4; ++c) {
-    // One key for all panels, below them (the panels leave no room for seven runs).
-    if (c == 3) s << "set key at screen 0.5, screen 0.02 center bottom font ',9'\n";
+    // One key for all panels, below them (the panels leave no room for seven runs), from the
+    // v_x panel: DEM points.
+    if (c == 0) s << "set key at screen 0.5, screen 0.02 center bottom font ',9'\n";
+    if (c == 1) s << "unset key\n";
     s << "set xlabel '" << panels[c] << "'\nplot " << plot[c].str() << "\n";
   }
   s << "unset multiplot\n";

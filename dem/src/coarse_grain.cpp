@@ -380,7 +380,9 @@ void CrossSectionAccumulator::load(const io::Hdf5Reader& in, const std::string& 
   samples_ = static_cast<std::size_t>(in.read_integer(group, "samples"));
   for_each_sum(*this, [&](const char* name, double* data, std::size_t rows, std::size_t cols) {
     if (std::string(name) == "wall_traction" && !in.has(group + "/" + name)) {
-      wall_complete_ = rows == 0;  // a checkpoint from before the wall tractions were kept
+      // A checkpoint from before the wall tractions were kept: a set it had begun lacks them, one
+      // that had not begun (no samples yet) starts them with its first sample.
+      wall_complete_ = rows == 0 || samples_ == 0;
       return;
     }
     std::vector<double> values = in.read_doubles(group + "/" + name);

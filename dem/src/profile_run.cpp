@@ -133,22 +133,29 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
       throw Error(options.checkpoint_path + ": no checkpoint to resume from");
     LoadedCheckpoint loaded = read_checkpoint(options.checkpoint_path, options.threads);
     state = RunState::from(loaded.labels, options.checkpoint_path);
-    require_resumable(loaded.scene, state, scene, options.checkpoint_path);
-    sim.emplace(std::move(loaded.simulation));
-    io::Hdf5Reader in(options.checkpoint_path, kCheckpointFormat, kCheckpointVersion);
-    history.load(in);
     // A run whose wait ran out before the steady state, resumed with a scene that waits longer
     // (the wait counts from tilt_time + settle_time), goes back to the transient: sets of a flow
-    // that had not settled are dropped, the flow history is kept.
-    const bool wait_left = sim->time() < state.tilt_time + scene.run.settle_time + scene.run.max_steady_wait;
+    // that had not settled are dropped, the flow history is kept. The resume rule then applies
+    // to a run that has no sets.
+    const bool wait_left =
+        loaded.simulation.time() < state.tilt_time + scene.run.settle_time + scene.run.max_steady_wait;
     if (state.stage == "measuring" && !std::isfinite(state.steady_time) && wait_left) {
       state.stage = "transient";
       state.next_set = 0;
       state.measure_wall_seconds = state.measure_particle_steps = 0.0;
     }
+    require_resumable(loaded.scene, state, scene, options.checkpoint_path);
+    sim.emplace(std::move(loaded.simulation));
+    io::Hdf5Reader in(options.checkpoint_path, kCheckpointFormat, kCheckpointVersion);
+    history.load(in);
     if (state.stage == "measuring") {
       make_measurement();
       accumulator->load(in, "/measurement/current");
+      // Fewer sets than the checkpoint's set in progress would drop its samples but keep them in
+      // the history: the sets may end only where one ended.
+      if (state.next_set >= std::size_t(scene.run.sets) && accumulator->samples() > 0)
+        throw Error(options.checkpoint_path + ": the checkpoint is inside set " + std::to_string(state.next_set + 1) +
+                    "; resume with run.sets of at least " + std::to_string(state.next_set + 1));
       for (std::size_t k = 0; k < state.next_set; ++k) sets.push_back(load_set(in, "/measurement/set" + std::to_string(k)));
     }
   } else if (options.settled) {

@@ -151,21 +151,23 @@ TEST(CoarseGrain, WallContactsGiveTheWallTractionsOfTheirContactPointsBin) {
   // A checkpoint of a set in progress written before the wall tractions were kept (its sums
   // without "wall_traction") resumes that set with everything else, and without wall tractions.
   granflow::testing::ScratchFolder dir;
-  {
-    io::Hdf5Writer out(dir.file("now.h5"), "test", 1);
-    acc.save(out, "/set");
-    out.close();
-  }
-  {
-    io::Hdf5Reader now(dir.file("now.h5"), "test", 1);
-    io::Hdf5Writer old(dir.file("old.h5"), "test", 1);
+  // Saves an accumulator as now (NAME_now.h5) and as before the wall sums were kept (NAME_old.h5).
+  auto save_now_and_old = [&](const CrossSectionAccumulator& sums, const std::string& name) {
+    {
+      io::Hdf5Writer out(dir.file(name + "_now.h5"), "test", 1);
+      sums.save(out, "/set");
+      out.close();
+    }
+    io::Hdf5Reader now(dir.file(name + "_now.h5"), "test", 1);
+    io::Hdf5Writer old(dir.file(name + "_old.h5"), "test", 1);
     old.attribute("/set", "samples", now.read_integer("/set", "samples"));
-    for (const std::string& name : now.members("/set"))
-      if (name != "wall_traction") old.write("/set/" + name, now.read_doubles("/set/" + name), 1);
+    for (const std::string& sum : now.members("/set"))
+      if (sum != "wall_traction") old.write("/set/" + sum, now.read_doubles("/set/" + sum), 1);
     old.close();
-  }
+  };
+  save_now_and_old(acc, "set");
   CrossSectionAccumulator resumed(grid, options_for({"stress_xz"}));
-  resumed.load(io::Hdf5Reader(dir.file("old.h5"), "test", 1), "/set");
+  resumed.load(io::Hdf5Reader(dir.file("set_old.h5"), "test", 1), "/set");
   const SetFields without = resumed.finish();
   EXPECT_TRUE(without.wall.empty());
   EXPECT_TRUE(without.maps.at("stress_xz").isApprox(s.maps.at("stress_xz")));
@@ -178,8 +180,17 @@ TEST(CoarseGrain, WallContactsGiveTheWallTractionsOfTheirContactPointsBin) {
   CrossSectionAccumulator twice(grid, options_for({"stress_xz"}));
   twice.load(io::Hdf5Reader(dir.file("again.h5"), "test", 1), "/set");
   EXPECT_TRUE(twice.finish().wall.empty());
-  resumed.load(io::Hdf5Reader(dir.file("now.h5"), "test", 1), "/set");
+  resumed.load(io::Hdf5Reader(dir.file("set_now.h5"), "test", 1), "/set");
   EXPECT_TRUE(resumed.finish().wall.at("shear_stress") == tau);
+
+  // A set that had not begun when such a checkpoint was written (no samples: a finished run
+  // resumed for more sets) loses nothing: its wall sums start with its first sample.
+  save_now_and_old(CrossSectionAccumulator(grid, options_for({"stress_xz"})), "empty");
+  CrossSectionAccumulator fresh(grid, options_for({"stress_xz"}));
+  fresh.load(io::Hdf5Reader(dir.file("empty_old.h5"), "test", 1), "/set");
+  fresh.add_sample(f);
+  fresh.add_sample(f);
+  EXPECT_TRUE(fresh.finish().wall.at("shear_stress") == tau);
 }
 
 TEST(CoarseGrain, SegmentFractionsSumToOneInsideTheGrid) {

@@ -211,6 +211,15 @@ TEST(ProfileRun, AResumedTransientWithALongerWaitWaitsAgainBeforeMeasuring) {
   EXPECT_NEAR(time[time.size() - 1] - tilt, 7.0, 0.2);
   for (Eigen::Index k = 1; k < time.size(); ++k) ASSERT_LE(time[k] - time[k - 1], 0.5 + 1e-9) << "gap at " << time[k];
   EXPECT_FALSE(longer.set_flow_rate == first.set_flow_rate);
+
+  // Going back to waiting drops the sets, so their number and length may change with the wait.
+  // From tilt + 7 it waits until tilt + 1 + 8, then measures one set of 0.5.
+  scene.run.max_steady_wait = 8.0;
+  scene.run.sets = 1;
+  scene.run.set_time = 0.5;
+  const io::Profiles fewer = run_profiles(scene, options);
+  EXPECT_EQ(fewer.set_flow_rate.size(), 1);
+  EXPECT_NEAR(fewer.measurement.at("measurement_start") - tilt, 9.0, 1e-3);
 }
 
 // The resume rule belongs to the run, not to the command line: once the sets have started only the
@@ -262,6 +271,32 @@ TEST(ProfileRun, AFinishedRunResumedWithMoreSetsEqualsTheLongerRun) {
   ASSERT_EQ(extended.set_flow_rate.size(), 3);
   EXPECT_EQ(extended.measurement.at("measurement_start"), longer.measurement.at("measurement_start"));
   expect_identical_runs(longer, extended);
+}
+
+// A checkpoint inside a set holds that set's first samples (and the history has them): resumed
+// with no more sets than those done, the run would drop them, so it is refused.
+TEST(ProfileRun, ACheckpointInsideASetRefusesFewerSetsThanIt) {
+  granflow::testing::ScratchFolder dir;
+  auto [scene, options] = never_steady_run(dir, 1.0);
+  options.checkpoint_every = 0.25;
+  options.progress_interval = 0.0;
+  struct Crash {};
+  double second_set = INFINITY;
+  options.progress = [&](const Progress& g) {
+    if (g.stage == "measuring set 2" && std::isinf(second_set)) second_set = g.time;
+    if (g.stage == "measuring set 2" && g.time > second_set + 0.6) throw Crash{};
+  };
+  EXPECT_THROW(run_profiles(scene, options), Crash);
+  options.progress = {};
+  options.resume = true;
+  scene.run.sets = 1;
+  try {
+    run_profiles(scene, options);
+    FAIL() << "dropped the samples of the second set";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              options.checkpoint_path + ": the checkpoint is inside set 2; resume with run.sets of at least 2");
+  }
 }
 
 // A run's checkpoint is named after its profiles file, and a checkpoint's name leads back to it

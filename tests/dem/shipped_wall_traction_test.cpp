@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <vector>
 
 #include "granflow/io/profiles_file.hpp"
 
@@ -16,21 +15,28 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The ratio |σw| / |σzz(wall column)| of each bin inside the material (φ ≥ 0.3) on both walls.
-std::vector<double> wall_to_column_ratios(const granflow::io::Profiles& p) {
+// Σ|σw| / Σ|σzz(wall column)| over the bins inside the material (φ ≥ 0.3) on both walls: the
+// force-weighted ratio (the near-surface bins, where both are small, count little).
+struct WallToColumn {
+  double ratio = NAN;
+  std::size_t bins = 0;
+};
+WallToColumn wall_to_column(const granflow::io::Profiles& p) {
   const auto& phi = p.mean.at("phi");
   const auto& szz = p.mean.at("stress_zz");
   const auto& normal = p.wall_mean.at("normal_stress");
-  std::vector<double> ratios;
+  double wall = 0.0, column = 0.0;
+  WallToColumn r;
   const Eigen::Index nz = phi.cols();
-  for (auto [side, column] : {std::pair<Eigen::Index, Eigen::Index>{0, 0}, {1, nz - 1}})
+  for (auto [side, col] : {std::pair<Eigen::Index, Eigen::Index>{0, 0}, {1, nz - 1}})
     for (Eigen::Index i = 0; i < phi.rows(); ++i)
-      if (phi(i, column) >= 0.3) ratios.push_back(std::abs(normal(i, side)) / std::abs(szz(i, column)));
-  return ratios;
+      if (phi(i, col) >= 0.3) wall += std::abs(normal(i, side)), column += std::abs(szz(i, col)), ++r.bins;
+  r.ratio = wall / column;
+  return r;
 }
 
-// Averaged over a file's bins the two agree to within 4 standard errors of that mean (the bins'
-// own scatter over √n; at 2–3 % per bin and about 85 bins, ≈ 1 %): no bias between the wall
+// They agree to 1 %: bin by bin the two scatter by 1.5–3.4 % (sd of the ratio) over ≈ 85 bins, a
+// standard error of the mean of 0.2–0.4 %, so 1 % is 3–5 of it — no bias between the wall
 // contacts and the bulk stress at the wall. The two files made since the walls were measured
 // (μpw = 0.05 and β = 26°, μpw = 1e-4) have /wall.
 TEST(ShippedWallTraction, TheWallsNormalTractionIsTheWallColumnsSigmaZz) {
@@ -40,13 +46,9 @@ TEST(ShippedWallTraction, TheWallsNormalTractionIsTheWallColumnsSigmaZz) {
     const granflow::io::Profiles p = granflow::io::read_profiles(e.path().string());
     if (!p.wall_mean.count("normal_stress") || !p.mean.count("stress_zz")) continue;
     ++files;
-    const std::vector<double> r = wall_to_column_ratios(p);
-    ASSERT_GE(r.size(), 40u) << e.path();
-    double sum = 0.0, sum2 = 0.0;
-    for (double x : r) sum += x, sum2 += x * x;
-    const double n = double(r.size()), mean = sum / n;
-    const double standard_error = std::sqrt((sum2 - n * mean * mean) / (n - 1.0) / n);
-    EXPECT_NEAR(mean, 1.0, 4.0 * standard_error) << e.path() << ": " << r.size() << " bins";
+    const WallToColumn r = wall_to_column(p);
+    ASSERT_GE(r.bins, 40u) << e.path();
+    EXPECT_NEAR(r.ratio, 1.0, 0.01) << e.path() << ": " << r.bins << " bins";
   }
   EXPECT_GE(files, 2u);
 }
