@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include "../io/test_files.hpp"
 #include "granflow/dem/settling.hpp"
@@ -36,6 +37,17 @@ void expect_identical_runs(const io::Profiles& expected, const io::Profiles& act
   ASSERT_EQ(actual.history.size(), expected.history.size());
   for (const auto& [name, series] : expected.history) EXPECT_TRUE(actual.history.at(name) == series) << name;
   EXPECT_TRUE(actual.set_flow_rate == expected.set_flow_rate);
+}
+
+// A process that dies: the run throws RunCrash at the first progress report (one per chunk) for
+// which `dies` holds, leaving the checkpoint it last wrote (every checkpoint_every).
+struct RunCrash {};
+void crash_when(ProfileRunOptions& options, double checkpoint_every, std::function<bool(const Progress&)> dies) {
+  options.checkpoint_every = checkpoint_every;
+  options.progress_interval = 0.0;
+  options.progress = [dies = std::move(dies)](const Progress& g) {
+    if (dies(g)) throw RunCrash{};
+  };
 }
 
 // ∫_y^top φ dy′ on the bin centres' grid (midpoint rule over the bins above y).
@@ -151,13 +163,9 @@ TEST(ProfileRun, AResumedRunEqualsTheUninterruptedOne) {
   io::Profiles whole = run_profiles(scene, options);
 
   options.checkpoint_path = dir.file("run.ckpt.h5");
-  options.checkpoint_every = 0.3;
-  options.progress_interval = 0.0;
-  struct Crash {};
-  options.progress = [](const Progress& g) {
-    if (g.stage == "measuring set 2") throw Crash{};  // the process dies inside the second set
-  };
-  EXPECT_THROW(run_profiles(scene, options), Crash);
+  // The process dies inside the second set.
+  crash_when(options, 0.3, [](const Progress& g) { return g.stage == "measuring set 2"; });
+  EXPECT_THROW(run_profiles(scene, options), RunCrash);
   options.progress = {};
   options.resume = true;
   io::Profiles resumed = run_profiles(scene, options);
@@ -278,15 +286,12 @@ TEST(ProfileRun, AFinishedRunResumedWithMoreSetsEqualsTheLongerRun) {
 TEST(ProfileRun, ACheckpointInsideASetRefusesFewerSetsThanIt) {
   granflow::testing::ScratchFolder dir;
   auto [scene, options] = never_steady_run(dir, 1.0);
-  options.checkpoint_every = 0.25;
-  options.progress_interval = 0.0;
-  struct Crash {};
   double second_set = INFINITY;
-  options.progress = [&](const Progress& g) {
+  crash_when(options, 0.25, [&](const Progress& g) {
     if (g.stage == "measuring set 2" && std::isinf(second_set)) second_set = g.time;
-    if (g.stage == "measuring set 2" && g.time > second_set + 0.6) throw Crash{};
-  };
-  EXPECT_THROW(run_profiles(scene, options), Crash);
+    return g.stage == "measuring set 2" && g.time > second_set + 0.6;
+  });
+  EXPECT_THROW(run_profiles(scene, options), RunCrash);
   options.progress = {};
   options.resume = true;
   scene.run.sets = 1;
@@ -314,14 +319,8 @@ TEST(ProfileRun, ACheckpointIsNamedAfterItsProfilesFile) {
 TEST(ProfileRun, RunStatusReadsTheStageTimesAndDriftsOfACheckpoint) {
   granflow::testing::ScratchFolder dir;
   auto [scene, options] = never_steady_run(dir, 3.0);
-  options.checkpoint_every = 0.5;
-  options.progress_interval = 0.0;
-  struct Crash {};
-  double stop = 0.0;
-  options.progress = [&](const Progress& g) {
-    if (g.stage == "transient" && g.time > stop) throw Crash{};
-  };
-  stop = 1e9;
+  double stop = 1e9;
+  crash_when(options, 0.5, [&](const Progress& g) { return g.stage == "transient" && g.time > stop; });
   const io::Profiles whole = run_profiles(scene, options);  // also writes the final checkpoint
   const double tilt = whole.measurement.at("tilt_time");
 
@@ -351,7 +350,7 @@ TEST(ProfileRun, RunStatusReadsTheStageTimesAndDriftsOfACheckpoint) {
   // A run stopped in its transient: the wait left counts from tilt + settle_time.
   stop = tilt + 2.0;
   std::filesystem::remove(options.checkpoint_path);
-  EXPECT_THROW(run_profiles(scene, options), Crash);
+  EXPECT_THROW(run_profiles(scene, options), RunCrash);
   RunStatus waiting = read_run_status(options.checkpoint_path);
   EXPECT_EQ(waiting.stage, "transient");
   EXPECT_EQ(waiting.sets_done, 0u);
