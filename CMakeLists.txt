@@ -30,6 +30,7 @@ add_subdirectory(io)
 add_subdirectory(dem)
 add_subdirectory(fitting)
 add_subdirectory(continuum)
+add_subdirectory(pipeline)
 add_subdirectory(cli)
 
 enable_testing()

@@ -32,7 +32,7 @@ bench: build
 	cmake --build $(BUILD) -j $(JOBS) --target benchmarks
 
 demo: build
-	$(BUILD)/cli/granflow demo
+	$(BUILD)/cli/granflow demo --report docs/validation.md --readme README.md
 
 # The shipped fitted rheology, refitted from the shipped training profiles (data/rheology/README.md):
 # I0 and b shared by both states (Table I has them equal; the ordered bins alone do not fix them).

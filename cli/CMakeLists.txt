@@ -5,12 +5,13 @@ add_executable(granflow
   gnuplot_figure.cpp
   dem_command.cpp
   demo_command.cpp
+  demo_report.cpp
   fit_command.cpp
   plot_command.cpp
   predict_command.cpp
   profiles_command.cpp
   status_command.cpp
   validate_command.cpp
-  validation_run.cpp)
-target_link_libraries(granflow PRIVATE granflow_dem granflow_fitting granflow_continuum granflow_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+  validation_table.cpp)
+target_link_libraries(granflow PRIVATE granflow_pipeline granflow_dem granflow_fitting granflow_continuum granflow_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(granflow PRIVATE GRANFLOW_SOURCE_DATA="${CMAKE_SOURCE_DIR}/data")

@@ -1,37 +1,40 @@
-// granflow demo: the whole pipeline on the shipped data, with no arguments.
-//   1. fit the ordered and disordered rheology to every steady shipped DEM profile (data/profiles), in
-//      both friction measures (fitting/friction_measure.hpp): the paper's invariant μ = |τ|/P and
-//      the continuum closure's; a state with too few bins in the shipped data takes the paper's
-//      Table I values, and the table says so;
-//   2. print the invariant fit beside the paper's Table I, and the continuum fit;
-//   3. predict each shipped profile's own scene with its q6 map and compare with the DEM — with
-//      the continuum fit, the invariant fit and Table I — and, with the continuum fit, the held-out
-//      scenes of data/profiles/validation that no fit has seen, and each steady profile (training
-//      and held out) with the fit to the others (leave-one-out);
-//   4. draw the paper's figures and the runs' flow histories into ./granflow-demo and say where.
-#include <algorithm>
+// granflow demo [--report FILE.md] [--readme README.md]: the whole pipeline on the shipped data.
+//   1. read the shipped data set (pipeline/shipped_data.hpp): the training profiles and the
+//      held-out ones;
+//   2. fit the ordered and disordered rheology to the steady training profiles in both friction
+//      measures (fitting/friction_measure.hpp), the paper's invariant μ = |τ|/P and the continuum
+//      closure's, with the demo's rules (pipeline/rheology_from_data.hpp): a state needs 20 bins,
+//      else it takes the paper's Table I values and the table says so; I0 and b shared;
+//   3. print the invariant fit beside the paper's Table I, and the continuum fit;
+//   4. predict each training profile's own scene with its q6 map and compare with the DEM — with
+//      the continuum fit, the invariant fit and Table I — and, with the continuum fit, the
+//      held-out scenes that no fit has seen, and each steady profile (training and held out) with
+//      the fit to the others (pipeline/leave_one_out.hpp);
+//   5. draw the paper's figures and the runs' flow histories into ./granflow-demo;
+//   6. with --report, write every table of 1–4 into a markdown report; with --readme, the summary
+//      of the in-sample and held-out validations into the document's generated block.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "commands.hpp"
+#include "demo_report.hpp"
 #include "figures.hpp"
-#include "granflow/fitting/bin_selection.hpp"
-#include "granflow/fitting/profile_data.hpp"
 #include "granflow/fitting/rheology_file.hpp"
-#include "granflow/fitting/rheology_fit.hpp"
-#include "granflow/fitting/wall_friction.hpp"
+#include "granflow/io/atomic_file.hpp"
 #include "granflow/io/error.hpp"
-#include "granflow/io/profiles_file.hpp"
-#include "validation_run.hpp"
+#include "granflow/io/provenance.hpp"
+#include "granflow/pipeline/leave_one_out.hpp"
+#include "granflow/pipeline/rheology_from_data.hpp"
+#include "granflow/pipeline/shipped_data.hpp"
+#include "validation_table.hpp"
 
 namespace granflow::cli {
 namespace {
 
-// The continuum field of a validation for the figures (none where no steady state was found).
-const io::Field* prediction_of(const ValidationRun& run) { return run.failure.empty() ? &run.prediction.field : nullptr; }
-
 namespace fs = std::filesystem;
+using pipeline::NamedValidation;
 
 // Where the shipped data live: GRANFLOW_DATA if set, else the source tree's data/.
 fs::path data_folder() {
@@ -39,227 +42,213 @@ fs::path data_folder() {
   return GRANFLOW_SOURCE_DATA;
 }
 
-// The profiles files directly in folder, sorted.
-std::vector<fs::path> profiles_in(const fs::path& folder) {
-  std::vector<fs::path> paths;
-  if (fs::is_directory(folder))
-    for (const auto& e : fs::directory_iterator(folder))
-      if (e.path().extension() == ".h5") paths.push_back(e.path());
-  std::sort(paths.begin(), paths.end());
-  return paths;
-}
-
-struct StateResult {
-  fitting::RheologyParameters parameters;
-  std::array<double, 6> standard_error;
-  std::size_t n_points = 0;
-  bool fitted = false;
-};
-
 // A state is fitted only with enough bins to determine its six parameters from more than noise.
 constexpr std::size_t kDemoMinBins = 20;
 
-
-StateResult from_fit(const fitting::StateFit& fit) {
-  return {fit.parameters, fit.standard_error, fit.n_points, true};
+pipeline::RheologyFitSettings demo_fit_settings(const fitting::RheologyFile& paper) {
+  pipeline::RheologyFitSettings settings;
+  settings.fit.shared = {fitting::Parameter::I0, fitting::Parameter::b};  // Table I has them equal
+  settings.min_bins = kDemoMinBins;
+  settings.fallback = paper;
+  return settings;
 }
 
-StateResult from_paper(const fitting::RheologyParameters& paper, std::size_t n_points) {
-  StateResult r{paper, {}, n_points, false};
-  r.standard_error.fill(NAN);
-  return r;
+// The continuum field of a validation for the figures (none where no steady state was found).
+const io::Field* prediction_of(const pipeline::ValidationRun& run) {
+  return run.failure.empty() ? &run.prediction.field : nullptr;
 }
 
-// Both states fitted in one friction measure, sharing I0 and b as `make rheology` does (Table I
-// has them equal; the ordered bins alone do not determine them); a state with too few bins takes
-// the paper's values. With the continuum measure, the walls' effective friction comes along.
-struct MeasureFit {
-  fitting::FrictionMeasure measure;
-  fitting::BinSelection selection;
-  StateResult dis, ord;
-  fitting::RheologyFile rheology;
-};
-
-MeasureFit fit_measure(fitting::FrictionMeasure measure, const std::vector<io::Profiles>& runs,
-                       const std::vector<fs::path>& paths, const fitting::Rheology& paper) {
-  fitting::FitData bins;
-  fitting::WallBins wall;
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    if (runs[r].measurement_notes.at("steady_state") != "reached") continue;  // transients are not rheology
-    fitting::FitData more = fitting::profile_bins(runs[r], paths[r].string(), measure);
-    bins.insert(bins.end(), more.begin(), more.end());
-    if (measure == fitting::FrictionMeasure::continuum) wall.add(runs[r], paths[r].string());
-  }
-  MeasureFit f{measure, fitting::select_bins(bins, fitting::SelectionRules{}), {}, {}, {}};
-  const bool fit_dis = f.selection.disordered.size() >= kDemoMinBins, fit_ord = f.selection.ordered.size() >= kDemoMinBins;
-  std::vector<fitting::FitGroup> groups;
-  if (fit_dis) groups.push_back({"disordered", f.selection.disordered});
-  if (fit_ord) groups.push_back({"ordered", f.selection.ordered});
-  fitting::FitOptions options;
-  if (groups.size() == 2) options.shared = {fitting::Parameter::I0, fitting::Parameter::b};
-  std::vector<fitting::StateFit> fits = groups.empty() ? std::vector<fitting::StateFit>{} : fitting::fit_rheology(groups, options);
-  f.dis = fit_dis ? from_fit(fits.front()) : from_paper(paper.disordered, f.selection.disordered.size());
-  f.ord = fit_ord ? from_fit(fits.back()) : from_paper(paper.ordered, f.selection.ordered.size());
-  f.rheology.rheology = {f.dis.parameters, f.ord.parameters};
-  f.rheology.measure = measure;
-  if (!(f.rheology.rheology.ordered.q6 > f.rheology.rheology.disordered.q6)) f.rheology.rheology.ordered.q6 = paper.ordered.q6;
-  if (!wall.wall_stress.empty()) f.rheology.wall_friction_ratio = fitting::wall_friction_ratio(wall);
-  return f;
-}
-
-void print_comparison(const char* title, const StateResult& dis, const StateResult& ord, const fitting::Rheology& paper) {
-  std::printf("\n%s\n", title);
-  std::printf("%-11s %-6s %5s", "state", "source", "n");
-  for (fitting::Parameter p : fitting::kParameters) std::printf(" %-15s", fitting::parameter_name(p));
-  std::printf(" %-6s\n", "q6");
-  auto row = [](const char* state, const StateResult& s, const fitting::RheologyParameters& table) {
-    std::printf("%-11s %-6s %5zu", state, s.fitted ? "fit" : "paper*", s.n_points);
+void print_comparison(std::FILE* out, const pipeline::ProfilesFit& fit, const fitting::Rheology& paper) {
+  std::fprintf(out, "%-11s %-6s %5s", "state", "source", "n");
+  for (fitting::Parameter p : fitting::kParameters) std::fprintf(out, " %-15s", fitting::parameter_name(p));
+  std::fprintf(out, " %-6s\n", "q6");
+  const std::array<std::size_t, 2> selected = {fit.selection.disordered.size(), fit.selection.ordered.size()};
+  const std::array<const fitting::RheologyParameters*, 2> table = {&paper.disordered, &paper.ordered};
+  bool any_from_paper = false;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const fitting::StateFit& state = fit.result.states[s];
+    const bool fitted = fit.result.sources[s] == pipeline::StateSource::fitted;
+    any_from_paper = any_from_paper || !fitted;
+    std::fprintf(out, "%-11s %-6s %5zu", state.name.c_str(), fitted ? "fit" : "paper*", fitted ? state.n_points : selected[s]);
     for (std::size_t i = 0; i < fitting::kParameters.size(); ++i) {
       char cell[32];
-      double v = fitting::value_of(s.parameters, fitting::kParameters[i]);
-      if (std::isfinite(s.standard_error[i])) std::snprintf(cell, sizeof cell, "%.3f±%.3f", v, s.standard_error[i]);
+      double v = fitting::value_of(state.parameters, fitting::kParameters[i]);
+      if (std::isfinite(state.standard_error[i])) std::snprintf(cell, sizeof cell, "%.3f±%.3f", v, state.standard_error[i]);
       else std::snprintf(cell, sizeof cell, "%.3f", v);
-      std::printf(" %-15s", cell);
+      std::fprintf(out, " %-15s", cell);
     }
-    std::printf(" %-6.3f\n", s.parameters.q6);
-    std::printf("%-11s %-6s %5s", "", "paper", "");
-    for (fitting::Parameter p : fitting::kParameters) std::printf(" %-15.3f", fitting::value_of(table, p));
-    std::printf(" %-6.3f\n", table.q6);
-  };
-  row("disordered", dis, paper.disordered);
-  row("ordered", ord, paper.ordered);
-  if (!dis.fitted || !ord.fitted)
-    std::printf("* too few bins of this state in the shipped data to fit (%zu needed): the paper's values are used\n",
-                kDemoMinBins);
+    std::fprintf(out, " %-6.3f\n", state.parameters.q6);
+    std::fprintf(out, "%-11s %-6s %5s", "", "paper", "");
+    for (fitting::Parameter p : fitting::kParameters) std::fprintf(out, " %-15.3f", fitting::value_of(*table[s], p));
+    std::fprintf(out, " %-6.3f\n", table[s]->q6);
+  }
+  if (any_from_paper)
+    std::fprintf(out, "* too few bins of this state in the shipped data to fit (%zu needed): the paper's values are used\n",
+                 kDemoMinBins);
 }
 
-void run_demo() {
+// "N = 4500, Lx = 10, β = 28°, μpw = 0.15" for the summary table.
+std::string scene_cell(const io::Scene& scene) {
+  char text[96];
+  std::snprintf(text, sizeof text, "N = %lld, Lx = %g, β = %g°, μpw = %g", static_cast<long long>(scene.particles.count),
+                scene.channel.length, scene.channel.inclination_deg, scene.channel.wall_friction);
+  return text;
+}
+
+// The README's results table: the in-sample rows (the scenes the fit saw) and the held-out ones.
+std::string summary_table(const std::vector<NamedValidation>& in_sample, const std::vector<const io::Profiles*>& training,
+                          const std::vector<NamedValidation>& held_out, const std::vector<const io::Profiles*>& held_out_profiles) {
+  std::string md = "| set | scene | vx L2 | centre-line L2 | flow-rate error | fixed bed DEM / continuum |\n"
+                   "|---|---|---|---|---|---|\n";
+  auto rows = [&](const char* set, const std::vector<NamedValidation>& v, const std::vector<const io::Profiles*>& p) {
+    for (std::size_t r = 0; r < v.size(); ++r) {
+      if (p[r]->measurement_notes.at("steady_state") != "reached") continue;  // a transient is not a test
+      char line[256];
+      const auto& rep = v[r].run.report;
+      if (!v[r].run.failure.empty())
+        std::snprintf(line, sizeof line, "| %s | %s | no steady state | | | |\n", set, scene_cell(p[r]->scene).c_str());
+      else
+        std::snprintf(line, sizeof line, "| %s | %s | %.1f %% | %.1f %% | %+.1f %% | %.2f / %.2f |\n", set,
+                      scene_cell(p[r]->scene).c_str(), 100 * rep.vx_rel_l2, 100 * rep.centreline_rel_l2,
+                      100 * rep.flow_rate_rel_error, rep.fixed_bed_dem, rep.fixed_bed_continuum);
+      md += line;
+    }
+  };
+  rows("in-sample", in_sample, training);
+  rows("held out", held_out, held_out_profiles);
+  return md;
+}
+
+struct DemoOptions {
+  std::string report_path, readme_path;
+};
+
+void run_demo(const DemoOptions& options) {
   const fs::path data = data_folder();
   const fs::path out = fs::absolute("granflow-demo");
   fitting::RheologyFile paper = fitting::read_rheology_file((data / "rheology/mandal_khakhar_table1.json").string());
   fitting::quiet_solver_logging();
-  std::vector<fs::path> paths = profiles_in(data / "profiles");
-  std::printf("granflow demo — DEM profiles → fitted q6-weighted rheology → continuum prediction → comparison\n");
-  if (paths.empty()) throw Error("demo: no profiles under " + (data / "profiles").string());
-  std::vector<io::Profiles> runs;
-  for (const fs::path& p : paths) {
-    runs.push_back(io::read_profiles(p.string()));
-    std::printf("  %s: N = %lld, beta = %g, mu_pw = %g, %lld sets of %g, steady state %s\n", p.filename().c_str(),
-                static_cast<long long>(runs.back().scene.particles.count), runs.back().scene.channel.inclination_deg,
-                runs.back().scene.channel.wall_friction, static_cast<long long>(runs.back().scene.run.sets),
-                runs.back().scene.run.set_time, runs.back().measurement_notes.at("steady_state").c_str());
-  }
+  DemoReport report;
 
-  // 1–2. The fits, the paper's measure beside the paper.
-  const fitting::SelectionRules rules;
-  const MeasureFit invariant = fit_measure(fitting::FrictionMeasure::invariant, runs, paths, paper.rheology);
-  const MeasureFit continuum = fit_measure(fitting::FrictionMeasure::continuum, runs, paths, paper.rheology);
-  const fitting::BinSelection& selection = invariant.selection;
-  std::printf("\nbins: %zu, flowing %zu, disordered (q6 < %g) %zu, ordered (q6 > %g) %zu\n", selection.total,
-              selection.flowing.size(), rules.disordered_q6_max, selection.disordered.size(), rules.ordered_q6_min,
-              selection.ordered.size());
-  print_comparison("rheology, invariant measure mu = |tau|/P (the paper's): fitted to the shipped DEM profiles "
-                   "(± one standard error) beside the paper's Table I",
-                   invariant.dis, invariant.ord, paper.rheology);
-  print_comparison("rheology, continuum measure mu = |(sxy, sxz)|/P_hydrostatic (what the continuum closure "
-                   "relates; used for the predictions)",
-                   continuum.dis, continuum.ord, paper.rheology);
-  if (continuum.rheology.wall_friction_ratio)
-    std::printf("wall friction, continuum measure: mu_w = %.3f ± %.3f times mu_pw (%zu sliding wall bins, %zu with "
-                "tau_w from the wall contacts)\n",
-                continuum.rheology.wall_friction_ratio->value, continuum.rheology.wall_friction_ratio->standard_error,
-                continuum.rheology.wall_friction_ratio->n_bins, continuum.rheology.wall_friction_ratio->n_contact_bins);
-
-  // 3. Predict each profile's scene and compare.
-  auto validate_each = [](const char* title, const std::vector<io::Profiles>& profiles,
-                          const std::vector<fs::path>& files, const fitting::RheologyFile& rheology) {
-    std::printf("\n%s\n", title);
-    std::vector<std::pair<std::string, ValidationRun>> v;
-    for (std::size_t r = 0; r < profiles.size(); ++r)
-      v.emplace_back(files[r].stem().string(), validate_profiles_in_table(profiles[r], rheology, files[r].string()));
-    print_validation_table(v);
-    return v;
-  };
-  auto validate_all = [&](const char* title, const fitting::RheologyFile& rheology) {
-    return validate_each(title, runs, paths, rheology);
-  };
-  const auto validations =
-      validate_all("validation: each shipped scene predicted with the continuum-measure fit and its own q6 map",
-                   continuum.rheology);
-  // Scenes no fit has seen (data/profiles/validation): the out-of-sample check.
-  const std::vector<fs::path> held_out = profiles_in(data / "profiles/validation");
-  std::vector<io::Profiles> held_out_runs;
-  for (const fs::path& p : held_out) held_out_runs.push_back(io::read_profiles(p.string()));
-  std::vector<std::pair<std::string, ValidationRun>> held_out_validations;
-  if (!held_out.empty()) {
-    held_out_validations =
-        validate_each("validation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit",
-                      held_out_runs, held_out, continuum.rheology);
-  }
-  // Leave-one-out over every steady shipped profile, training and held out: each predicted by the
-  // continuum fit to all the other ones — how well one global rheology and wall ratio carry to a
-  // scene they were not fitted to.
-  std::vector<const io::Profiles*> steady;
-  std::vector<fs::path> steady_paths;
-  using ProfileSet = std::pair<const std::vector<io::Profiles>*, const std::vector<fs::path>*>;
-  for (const auto& [set, files] : {ProfileSet{&runs, &paths}, ProfileSet{&held_out_runs, &held_out}})
-    for (std::size_t r = 0; r < set->size(); ++r)
-      if ((*set)[r].measurement_notes.at("steady_state") == "reached")
-        steady.push_back(&(*set)[r]), steady_paths.push_back((*files)[r]);
-  if (steady.size() >= 3) {
-    std::printf("\nleave-one-out: each steady shipped scene predicted with the continuum-measure fit to the others\n");
-    std::vector<std::pair<std::string, ValidationRun>> v;
-    for (std::size_t left_out = 0; left_out < steady.size(); ++left_out) {
-      std::vector<io::Profiles> others;
-      std::vector<fs::path> other_paths;
-      for (std::size_t r = 0; r < steady.size(); ++r)
-        if (r != left_out) others.push_back(*steady[r]), other_paths.push_back(steady_paths[r]);
-      const MeasureFit fit = fit_measure(fitting::FrictionMeasure::continuum, others, other_paths, paper.rheology);
-      v.emplace_back(steady_paths[left_out].stem().string(),
-                     validate_profiles_in_table(*steady[left_out], fit.rheology, steady_paths[left_out].string()));
+  // 1. The shipped data.
+  const pipeline::ShippedData shipped = pipeline::read_shipped_data(data);
+  const std::vector<const io::Profiles*> training = shipped.training.pointers(), held_out = shipped.held_out.pointers();
+  report.section("", [&](std::FILE* f) {
+    std::fprintf(f, "granflow demo — DEM profiles → fitted q6-weighted rheology → continuum prediction → comparison\n");
+    for (std::size_t r = 0; r < training.size(); ++r) {
+      const io::Profiles& p = *training[r];
+      std::fprintf(f, "  %s: N = %lld, beta = %g, mu_pw = %g, %lld sets of %g, steady state %s\n",
+                   fs::path(shipped.training.paths[r]).filename().c_str(), static_cast<long long>(p.scene.particles.count),
+                   p.scene.channel.inclination_deg, p.scene.channel.wall_friction, static_cast<long long>(p.scene.run.sets),
+                   p.scene.run.set_time, p.measurement_notes.at("steady_state").c_str());
     }
-    print_validation_table(v);
-  }
-  validate_all("the same with the invariant-measure fit (the paper's mu, used as if it were the closure's)",
-               invariant.rheology);
-  validate_all("the same with the paper's Table I rheology (mu_w = mu_pw)", paper);
+  });
 
-  // 4. Figures.
+  // 2–3. The fits, the paper's measure beside the paper.
+  const pipeline::RheologyFitSettings settings = demo_fit_settings(paper);
+  const pipeline::ProfilesFit invariant =
+      pipeline::fit_steady_profiles(training, shipped.training.paths, fitting::FrictionMeasure::invariant, settings);
+  const pipeline::ProfilesFit continuum =
+      pipeline::fit_steady_profiles(training, shipped.training.paths, fitting::FrictionMeasure::continuum, settings);
+  const fitting::RheologyFile& continuum_file = continuum.result.file;
+  report.section("", [&](std::FILE* f) {
+    const fitting::BinSelection& s = invariant.selection;
+    std::fprintf(f, "\nbins: %zu, flowing %zu, disordered (q6 < %g) %zu, ordered (q6 > %g) %zu\n", s.total,
+                 s.flowing.size(), settings.rules.disordered_q6_max, s.disordered.size(), settings.rules.ordered_q6_min,
+                 s.ordered.size());
+  });
+  report.section("rheology, invariant measure mu = |tau|/P (the paper's): fitted to the shipped DEM profiles "
+                 "(± one standard error) beside the paper's Table I",
+                 [&](std::FILE* f) { print_comparison(f, invariant, paper.rheology); });
+  report.section("rheology, continuum measure mu = |(sxy, sxz)|/P_hydrostatic (what the continuum closure "
+                 "relates; used for the predictions)",
+                 [&](std::FILE* f) { print_comparison(f, continuum, paper.rheology); });
+  if (const auto& w = continuum_file.wall_friction_ratio)
+    report.section("", [&](std::FILE* f) {
+      std::fprintf(f, "wall friction, continuum measure: mu_w = %.3f ± %.3f times mu_pw (%zu sliding wall bins, %zu with "
+                      "tau_w from the wall contacts)\n",
+                   w->value, w->standard_error, w->n_bins, w->n_contact_bins);
+    });
+
+  // 4. Predict each profile's scene and compare: in sample, held out, leave-one-out, other closures.
+  auto table = [&](const std::string& title, const std::vector<NamedValidation>& rows) {
+    report.section(title, [&](std::FILE* f) { print_validation_table(rows, f); });
+  };
+  const std::vector<NamedValidation> in_sample = pipeline::validate_each(training, shipped.training.paths, continuum_file);
+  table("validation: each shipped scene predicted with the continuum-measure fit and its own q6 map", in_sample);
+  std::vector<NamedValidation> held_out_rows;
+  if (!held_out.empty()) {
+    held_out_rows = pipeline::validate_each(held_out, shipped.held_out.paths, continuum_file);
+    table("validation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit",
+          held_out_rows);
+  }
+  if (shipped.steady.size() >= 3)
+    table("leave-one-out: each steady shipped scene predicted with the continuum-measure fit to the others",
+          pipeline::leave_one_out(shipped.steady, shipped.steady_paths, fitting::FrictionMeasure::continuum, settings));
+  table("the same with the invariant-measure fit (the paper's mu, used as if it were the closure's)",
+        pipeline::validate_each(training, shipped.training.paths, invariant.result.file));
+  table("the same with the paper's Table I rheology (mu_w = mu_pw)",
+        pipeline::validate_each(training, shipped.training.paths, paper));
+
+  // 5. Figures.
   std::vector<ProfileRun> series;
-  for (std::size_t r = 0; r < runs.size(); ++r)
-    series.push_back({run_label(runs[r]), &runs[r], prediction_of(validations[r].second)});
+  for (std::size_t r = 0; r < training.size(); ++r)
+    series.push_back({run_label(*training[r]), training[r], prediction_of(in_sample[r].run)});
   // Fig. 3 over every shipped steady scene, the held-out ones with their out-of-sample predictions.
   std::vector<ProfileRun> all_series = series;
-  for (std::size_t r = 0; r < held_out_runs.size(); ++r)
-    all_series.push_back({run_label(held_out_runs[r]) + " (held out)", &held_out_runs[r],
-                          prediction_of(held_out_validations[r].second)});
+  for (std::size_t r = 0; r < held_out.size(); ++r)
+    all_series.push_back({run_label(*held_out[r]) + " (held out)", held_out[r], prediction_of(held_out_rows[r].run)});
   std::vector<std::string> figures = {centreline_profiles_figure(all_series, out.string())};
   // Figs. 5 and 6 in both measures: the paper's, and the one the predictions use.
-  for (const MeasureFit* fit : {&invariant, &continuum}) {
+  for (const pipeline::ProfilesFit* fit : {&invariant, &continuum}) {
     std::vector<RheologyPoint> points;
     for (const fitting::FitBin& b : fit->selection.flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
-    figures.push_back(rheology_figure(points, fit->rheology.rheology, fit->measure, rules.disordered_q6_max,
-                                      rules.ordered_q6_min, out.string()));
-    figures.push_back(parity_figure(points, fit->rheology.rheology, fit->measure, rules.disordered_q6_max,
-                                    rules.ordered_q6_min, out.string()));
+    const fitting::RheologyFile& file = fit->result.file;
+    figures.push_back(rheology_figure(points, file.rheology, file.measure, settings.rules.disordered_q6_max,
+                                      settings.rules.ordered_q6_min, out.string()));
+    figures.push_back(parity_figure(points, file.rheology, file.measure, settings.rules.disordered_q6_max,
+                                    settings.rules.ordered_q6_min, out.string()));
   }
-  for (std::size_t r = 0; r < runs.size(); ++r)
-    figures.push_back(cross_section_figure(series[r], out.string(), "cross_section_" + paths[r].stem().string()));
+  for (std::size_t r = 0; r < training.size(); ++r)
+    figures.push_back(cross_section_figure(series[r], out.string(),
+                                           "cross_section_" + fs::path(shipped.training.paths[r]).stem().string()));
   // The flow histories of the shipped runs that kept one: steady when, and averaged over what.
   std::vector<HistoryRun> histories;
-  for (const auto* set : {&runs, &held_out_runs})
-    for (const io::Profiles& p : *set)
-      if (HistoryRun h = history_run(p); !h.time.empty()) histories.push_back(std::move(h));
+  for (const auto* set : {&training, &held_out})
+    for (const io::Profiles* p : *set)
+      if (HistoryRun h = history_run(*p); !h.time.empty()) histories.push_back(std::move(h));
   if (!histories.empty()) figures.push_back(history_figure(histories, out.string()));
   std::printf("\nfigures (PNG, with their gnuplot scripts) in %s:\n", out.c_str());
   for (const auto& f : figures) std::printf("  %s\n", fs::path(f).filename().c_str());
+
+  // 6. The generated documents.
+  if (!options.report_path.empty()) {
+    const std::string md = report.markdown(
+        "Validation report", "Generated by `make demo` (`granflow demo --report`), granflow " +
+                                 io::granflow_version() + ", from the shipped data in `data/`. Do not edit: rerun.");
+    io::write_atomically(options.report_path, [&](const std::string& temporary) {
+      std::ofstream file(temporary);
+      file << md;
+      if (!file) throw Error("demo: cannot write " + options.report_path);
+    });
+    std::printf("report: %s\n", options.report_path.c_str());
+  }
+  if (!options.readme_path.empty()) {
+    replace_generated_block(options.readme_path, "validation summary",
+                            summary_table(in_sample, training, held_out_rows, held_out));
+    std::printf("summary table: %s\n", options.readme_path.c_str());
+  }
 }
 
 }  // namespace
 
 void add_demo_command(CLI::App& app, const Invocation&) {
-  CLI::App* demo = app.add_subcommand("demo", "Run the whole pipeline on the shipped data (no arguments)");
-  demo->callback([] { run_demo(); });
+  auto options = std::make_shared<DemoOptions>();
+  CLI::App* demo = app.add_subcommand("demo", "Run the whole pipeline on the shipped data");
+  demo->add_option("--report", options->report_path, "Also write every table into this markdown report");
+  demo->add_option("--readme", options->readme_path,
+                   "Also write the in-sample / held-out summary table into this document's generated block");
+  demo->callback([options] { run_demo(*options); });
 }
 
 }  // namespace granflow::cli

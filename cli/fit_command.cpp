@@ -1,12 +1,10 @@
 // granflow fit PROFILES.h5|DATA.csv... -o RHEOLOGY.json: select the ordered and disordered bins,
-// fit μ(I) and φ(I) to each with Ceres, print the paper's Table I layout with standard errors,
-// write the rheology file; --check compares the fitted q6-weighted model with every flowing bin.
-#include <algorithm>
+// fit μ(I) and φ(I) to each with Ceres (the rules: pipeline/rheology_from_data.hpp), print the
+// paper's Table I layout with standard errors, write the rheology file; --check compares the fitted q6-weighted model with every flowing bin.
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <memory>
-#include <optional>
 
 #include "commands.hpp"
 #include "granflow/fitting/bin_selection.hpp"
@@ -14,9 +12,7 @@
 #include "granflow/fitting/model_check.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/fitting/rheology_fit.hpp"
-#include "granflow/fitting/wall_friction.hpp"
-#include "granflow/io/error.hpp"
-#include "granflow/io/profiles_file.hpp"
+#include "granflow/pipeline/rheology_from_data.hpp"
 
 namespace granflow::cli {
 namespace {
@@ -117,68 +113,38 @@ void print_check(const ModelCheck& c) {
 
 void run_fit(const FitCommandOptions& options, const Invocation&) {
   quiet_solver_logging();  // the fit reports a failed covariance itself ("no standard errors: ...")
-  FitOptions fit_options;
+  pipeline::RheologyFitSettings settings;
+  FitOptions& fit_options = settings.fit;
   fit_options.shared = parse_shared_parameters(options.share);
   fit_options.robust = parse_robust_loss(options.robust);
   fit_options.robust_scale = options.robust_scale;
   fit_options.mu_std_floor = options.mu_std_floor;
   fit_options.phi_std_floor = options.phi_std_floor;
-  if (options.covariance == "scaled") fit_options.covariance = CovarianceScaling::reduced_chi_square;
-  else if (options.covariance == "absolute") fit_options.covariance = CovarianceScaling::absolute;
-  else throw Error("--covariance: unknown scaling '" + options.covariance + "' (choose scaled or absolute)");
+  fit_options.covariance = parse_covariance_scaling(options.covariance);
   validate(options.rules);
-  const FrictionMeasure measure = parse_friction_measure(options.measure);
+  settings.rules = options.rules;
+  settings.min_bins = fit_options.min_points;
+  const pipeline::TrainingData data =
+      pipeline::read_training_data(options.inputs, parse_friction_measure(options.measure));
 
-  FitData bins;
-  WallBins wall;
-  for (const std::string& input : options.inputs) {
-    FitData more = read_fit_data(input, measure);
-    // The continuum measure comes with the continuum's wall friction, from the same profiles.
-    if (measure == FrictionMeasure::continuum && !is_csv_path(input)) wall.add(io::read_profiles(input), input);
-    bins.insert(bins.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
-  }
-  BinSelection selection = select_bins(bins, options.rules);
-  print_selection(selection, options.rules, options.inputs.size());
+  const BinSelection selection = select_bins(data.bins, settings.rules);
+  print_selection(selection, settings.rules, options.inputs.size());
+  if (!options.fallback.empty()) settings.fallback = read_rheology_file(options.fallback);
+  const pipeline::RheologyFitResult fit = pipeline::fit_rheology_file(selection, data, settings);
 
-  // A state with too few bins to fit takes --fallback's parameters (said here and in the file:
-  // no standard errors, n_points 0), if given.
-  std::vector<FitGroup> groups = {{"disordered", std::move(selection.disordered)}, {"ordered", std::move(selection.ordered)}};
-  std::optional<RheologyFile> fallback;
-  if (!options.fallback.empty()) fallback = read_rheology_file(options.fallback);
-  std::vector<FitGroup> to_fit;
-  for (const FitGroup& g : groups)
-    if (!fallback || g.bins.size() >= fit_options.min_points) to_fit.push_back(g);
-  std::vector<StateFit> fitted = to_fit.empty() ? std::vector<StateFit>{} : fit_rheology(to_fit, fit_options);
-  std::vector<StateFit> fits;
-  for (const FitGroup& g : groups) {
-    auto it = std::find_if(fitted.begin(), fitted.end(), [&](const StateFit& f) { return f.name == g.name; });
-    if (it != fitted.end()) {
-      fits.push_back(*it);
-      continue;
-    }
-    StateFit from_file;
-    from_file.name = g.name;
-    from_file.parameters = g.name == "disordered" ? fallback->rheology.disordered : fallback->rheology.ordered;
-    from_file.standard_error.fill(std::numeric_limits<double>::quiet_NaN());
-    from_file.correlation.setConstant(std::numeric_limits<double>::quiet_NaN());
-    std::printf("%s: %zu bins, fewer than a fit needs (%zu): parameters from %s\n", g.name.c_str(), g.bins.size(),
-                fit_options.min_points, options.fallback.c_str());
-    fits.push_back(from_file);
-  }
-  RheologyFile file = make_rheology_file(fits[0], fits[1]);
-  file.measure = measure;
-  if (!wall.wall_stress.empty()) {
-    file.wall_friction_ratio = wall_friction_ratio(wall);
-    const WallFrictionRatio& w = *file.wall_friction_ratio;
+  const std::array<const FitData*, 2> state_bins = {&selection.disordered, &selection.ordered};
+  for (std::size_t s = 0; s < 2; ++s)
+    if (fit.sources[s] == pipeline::StateSource::fallback)
+      std::printf("%s: %zu bins, fewer than a fit needs (%zu): parameters from %s\n", fit.states[s].name.c_str(),
+                  state_bins[s]->size(), settings.min_bins, options.fallback.c_str());
+  if (const auto& w = fit.file.wall_friction_ratio)
     std::printf("wall friction (continuum measure): mu_w = %.3f ± %.3f times mu_pw, from %zu sliding wall bins "
                 "(%zu with tau_w from the wall contacts, the others extrapolated wall-column stress)\n",
-                w.value, w.standard_error, w.n_bins, w.n_contact_bins);
-  }
-  if (!(file.rheology.ordered.q6 > file.rheology.disordered.q6))
-    throw Error("fit: the ordered bins' mean q6 does not exceed the disordered bins' (check the thresholds)");
-  print_table(fits);
-  if (options.check) print_check(check_model(file.rheology, selection.flowing, options.check_tolerance, options.worst));
-  write_rheology_file(options.output_path, file);
+                w->value, w->standard_error, w->n_bins, w->n_contact_bins);
+  print_table({fit.states.begin(), fit.states.end()});
+  if (options.check)
+    print_check(check_model(fit.file.rheology, selection.flowing, options.check_tolerance, options.worst));
+  write_rheology_file(options.output_path, fit.file);
   std::printf("\nwrote %s\n", options.output_path.c_str());
 }
 

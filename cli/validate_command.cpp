@@ -11,7 +11,8 @@
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
 #include "granflow/io/profiles_file.hpp"
-#include "validation_run.hpp"
+#include "granflow/pipeline/validation_run.hpp"
+#include "validation_table.hpp"
 
 namespace granflow::cli {
 namespace {
@@ -26,7 +27,7 @@ struct ValidateOptions {
 void run_validate(const ValidateOptions& options, const Invocation&) {
   io::Profiles profiles = io::read_profiles(options.profiles_path);
   fitting::RheologyFile rheology = fitting::read_rheology_file(options.rheology_path);
-  ValidationRun run = validate_profiles(profiles, rheology, options.profiles_path);
+  const pipeline::ValidationRun run = pipeline::validate_profiles(profiles, rheology, options.profiles_path);
   const continuum::ValidationReport& r = run.report;
   if (options.json) {
     std::cout << validation_json(run).dump() << "\n";

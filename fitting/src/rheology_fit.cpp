@@ -366,6 +366,12 @@ RobustLoss parse_robust_loss(const std::string& name) {
   throw Error("--robust: unknown loss '" + name + "' (choose none, huber or cauchy)");
 }
 
+CovarianceScaling parse_covariance_scaling(const std::string& name) {
+  if (name == "scaled") return CovarianceScaling::reduced_chi_square;
+  if (name == "absolute") return CovarianceScaling::absolute;
+  throw Error("--covariance: unknown scaling '" + name + "' (choose scaled or absolute)");
+}
+
 std::vector<StateFit> fit_rheology(const std::vector<FitGroup>& groups, const FitOptions& options) {
   if (groups.empty()) throw Error("fit: no groups to fit");
   if (!(options.mu_std_floor > 0.0) || !(options.phi_std_floor > 0.0))

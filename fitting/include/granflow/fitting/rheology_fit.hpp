@@ -49,7 +49,8 @@ constexpr double kBoundMargin = 1e-8;
 enum class RobustLoss { none, huber, cauchy };
 enum class CovarianceScaling { reduced_chi_square, absolute };
 
-RobustLoss parse_robust_loss(const std::string& name);  // "none", "huber", "cauchy"
+RobustLoss parse_robust_loss(const std::string& name);                // "none", "huber", "cauchy"
+CovarianceScaling parse_covariance_scaling(const std::string& name);  // "scaled", "absolute"
 
 struct FitOptions {
   std::set<Parameter> shared;  // empty: each state fitted on its own

@@ -1,10 +1,9 @@
 #pragma once
-// One DEM-vs-continuum validation as validate and demo run it: the profile's own scene predicted
-// with the profile's q6 map, compared with the DEM; and its table and JSON forms.
+// One DEM-vs-continuum validation as `granflow validate`, the demo and leave-one-out run it: the
+// profile's own scene predicted with the profile's q6 map, compared with the DEM, with the extra
+// solves that say how much of the error is the wall law's (below).
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "granflow/continuum/prediction.hpp"
@@ -12,7 +11,7 @@
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/profiles_file.hpp"
 
-namespace granflow::cli {
+namespace granflow::pipeline {
 
 struct ValidationRun {
   double wall_friction = 0.0;      // the continuum's μw
@@ -40,7 +39,16 @@ ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::Rhe
 // with its failure set, not the end of the table.
 ValidationRun validate_profiles_in_table(const io::Profiles& profiles, const fitting::RheologyFile& rheology,
                                          const std::string& source);
-nlohmann::json validation_json(const ValidationRun& run);
-void print_validation_table(const std::vector<std::pair<std::string, ValidationRun>>& runs);
 
-}  // namespace granflow::cli
+// A validation of a named profile: the row of a table.
+struct NamedValidation {
+  std::string name;
+  ValidationRun run;
+};
+
+// Each profile (sources[i] names profiles[i] in messages; the row name is its file stem).
+std::vector<NamedValidation> validate_each(const std::vector<const io::Profiles*>& profiles,
+                                           const std::vector<std::string>& sources,
+                                           const fitting::RheologyFile& rheology);
+
+}  // namespace granflow::pipeline

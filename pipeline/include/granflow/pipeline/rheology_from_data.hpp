@@ -1,0 +1,72 @@
+#pragma once
+// From training data (DEM profiles or CSV rows) to a rheology file, with one rule set for every
+// front end (`granflow fit`, the demo, leave-one-out):
+//   1. gather the bins of every input in one friction measure (fitting/friction_measure.hpp) and,
+//      in the continuum measure, the sliding wall bins of the same profiles;
+//   2. select the disordered and ordered flowing bins (fitting/bin_selection.hpp);
+//   3. fit each state that has at least `min_bins` bins with Ceres (fitting/rheology_fit.hpp),
+//      the parameters in `fit.shared` jointly when both states are fitted;
+//   4. a state with fewer bins takes the fallback file's parameters (no standard errors, n_points
+//      0); without a fallback it is fitted anyway, and the fit refuses it with its own message;
+//   5. the ordered state's q̄6 must exceed the disordered one's (the interpolation in q6 needs it);
+//   6. in the continuum measure, the walls' effective friction ratio from the wall bins.
+// Step 2 is separate so that a front end can report the selection before the fit can fail.
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granflow/fitting/bin_selection.hpp"
+#include "granflow/fitting/fit_data.hpp"
+#include "granflow/fitting/friction_measure.hpp"
+#include "granflow/fitting/rheology_file.hpp"
+#include "granflow/fitting/rheology_fit.hpp"
+#include "granflow/fitting/wall_friction.hpp"
+#include "granflow/io/profiles_file.hpp"
+
+namespace granflow::pipeline {
+
+// Step 1: the bins to fit and, in the continuum measure, the wall bins beside them.
+struct TrainingData {
+  fitting::FrictionMeasure measure = fitting::FrictionMeasure::invariant;
+  fitting::FitData bins;
+  fitting::WallBins wall;
+};
+
+// Every input file, CSV or profiles HDF5 (wall bins from the profiles only).
+TrainingData read_training_data(const std::vector<std::string>& paths, fitting::FrictionMeasure measure);
+// Profiles already read; `source` names each in messages.
+void add_profiles(TrainingData& data, const io::Profiles& profiles, const std::string& source);
+
+struct RheologyFitSettings {
+  fitting::SelectionRules rules;
+  fitting::FitOptions fit;
+  std::size_t min_bins = 4;                       // a state is fitted from at least this many bins
+  std::optional<fitting::RheologyFile> fallback;  // else the parameters of this file
+};
+
+enum class StateSource { fitted, fallback };
+enum State : std::size_t { disordered = 0, ordered = 1 };
+
+struct RheologyFitResult {
+  std::array<fitting::StateFit, 2> states;  // [disordered, ordered]
+  std::array<StateSource, 2> sources{StateSource::fitted, StateSource::fitted};
+  fitting::RheologyFile file;
+};
+
+// Steps 3–6 on the selection of step 2.
+RheologyFitResult fit_rheology_file(const fitting::BinSelection& selection, const TrainingData& data,
+                                    const RheologyFitSettings& settings);
+
+// Steps 1–6 over profiles already read, the steady ones only (a transient is not rheology),
+// keeping the selection for the figures and tables that show it.
+struct ProfilesFit {
+  fitting::BinSelection selection;
+  RheologyFitResult result;
+};
+ProfilesFit fit_steady_profiles(const std::vector<const io::Profiles*>& profiles,
+                                const std::vector<std::string>& sources, fitting::FrictionMeasure measure,
+                                const RheologyFitSettings& settings);
+
+}  // namespace granflow::pipeline

@@ -1,0 +1,37 @@
+#pragma once
+// The shipped data set of a data folder: the training profiles `profiles/*.h5` (the rheology is
+// fitted to their steady ones) and the held-out profiles `profiles/validation/*.h5` (in no fit).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "granflow/io/profiles_file.hpp"
+
+namespace granflow::pipeline {
+
+// Profiles files read from one folder, in file-name order.
+struct ProfilesSet {
+  std::vector<io::Profiles> profiles;
+  std::vector<std::string> paths;
+  std::vector<const io::Profiles*> pointers() const;
+};
+
+// `steady` points into `training` and `held_out`: moved, never copied.
+struct ShippedData {
+  ShippedData() = default;
+  ShippedData(ShippedData&&) = default;
+  ShippedData(const ShippedData&) = delete;
+  ShippedData& operator=(const ShippedData&) = delete;
+
+  ProfilesSet training, held_out;
+  // The steady profiles of both sets, training first: what leave-one-out runs over.
+  std::vector<const io::Profiles*> steady;
+  std::vector<std::string> steady_paths;
+};
+
+// The .h5 files directly in folder (none if it does not exist).
+ProfilesSet read_profiles_in(const std::filesystem::path& folder);
+// Throws granflow::Error when the folder has no training profiles.
+ShippedData read_shipped_data(const std::filesystem::path& data_folder);
+
+}  // namespace granflow::pipeline

@@ -1,0 +1,23 @@
+#include "granflow/pipeline/leave_one_out.hpp"
+
+#include <filesystem>
+
+namespace granflow::pipeline {
+
+std::vector<NamedValidation> leave_one_out(const std::vector<const io::Profiles*>& profiles,
+                                           const std::vector<std::string>& sources,
+                                           fitting::FrictionMeasure measure, const RheologyFitSettings& settings) {
+  std::vector<NamedValidation> rows;
+  for (std::size_t left_out = 0; left_out < profiles.size(); ++left_out) {
+    std::vector<const io::Profiles*> others;
+    std::vector<std::string> other_sources;
+    for (std::size_t r = 0; r < profiles.size(); ++r)
+      if (r != left_out) others.push_back(profiles[r]), other_sources.push_back(sources[r]);
+    const ProfilesFit fit = fit_steady_profiles(others, other_sources, measure, settings);
+    rows.push_back({std::filesystem::path(sources[left_out]).stem().string(),
+                    validate_profiles_in_table(*profiles[left_out], fit.result.file, sources[left_out])});
+  }
+  return rows;
+}
+
+}  // namespace granflow::pipeline

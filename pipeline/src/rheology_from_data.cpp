@@ -1,0 +1,86 @@
+#include "granflow/pipeline/rheology_from_data.hpp"
+
+#include <iterator>
+#include <limits>
+
+#include "granflow/fitting/profile_data.hpp"
+#include "granflow/io/error.hpp"
+
+namespace granflow::pipeline {
+namespace {
+
+constexpr std::array<const char*, 2> kStateNames = {"disordered", "ordered"};
+
+fitting::StateFit from_fallback(const char* name, const fitting::RheologyParameters& parameters) {
+  fitting::StateFit fit;
+  fit.name = name;
+  fit.parameters = parameters;
+  fit.standard_error.fill(std::numeric_limits<double>::quiet_NaN());
+  fit.correlation.setConstant(std::numeric_limits<double>::quiet_NaN());
+  return fit;
+}
+
+}  // namespace
+
+TrainingData read_training_data(const std::vector<std::string>& paths, fitting::FrictionMeasure measure) {
+  TrainingData data;
+  data.measure = measure;
+  for (const std::string& path : paths) {
+    fitting::FitData more = fitting::read_fit_data(path, measure);
+    data.bins.insert(data.bins.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+    // The continuum measure comes with the continuum's wall friction, from the same profiles.
+    if (measure == fitting::FrictionMeasure::continuum && !fitting::is_csv_path(path))
+      data.wall.add(io::read_profiles(path), path);
+  }
+  return data;
+}
+
+void add_profiles(TrainingData& data, const io::Profiles& profiles, const std::string& source) {
+  fitting::FitData more = fitting::profile_bins(profiles, source, data.measure);
+  data.bins.insert(data.bins.end(), more.begin(), more.end());
+  if (data.measure == fitting::FrictionMeasure::continuum) data.wall.add(profiles, source);
+}
+
+RheologyFitResult fit_rheology_file(const fitting::BinSelection& selection, const TrainingData& data,
+                                    const RheologyFitSettings& settings) {
+  const std::array<const fitting::FitData*, 2> bins = {&selection.disordered, &selection.ordered};
+  const std::array<const fitting::RheologyParameters*, 2> fallback_parameters =
+      settings.fallback ? std::array{&settings.fallback->rheology.disordered, &settings.fallback->rheology.ordered}
+                        : std::array<const fitting::RheologyParameters*, 2>{nullptr, nullptr};
+
+  // Steps 3–4: which states are fitted, then one fit over them (sharing needs both).
+  RheologyFitResult result;
+  std::vector<fitting::FitGroup> groups;
+  for (std::size_t s = 0; s < 2; ++s) {
+    if (settings.fallback && bins[s]->size() < settings.min_bins) result.sources[s] = StateSource::fallback;
+    else groups.push_back({kStateNames[s], *bins[s]});
+  }
+  const std::vector<fitting::StateFit> fitted =
+      groups.empty() ? std::vector<fitting::StateFit>{} : fitting::fit_rheology(groups, settings.fit);
+  for (std::size_t s = 0, next = 0; s < 2; ++s)
+    result.states[s] = result.sources[s] == StateSource::fitted ? fitted[next++]
+                                                                 : from_fallback(kStateNames[s], *fallback_parameters[s]);
+
+  // Step 5–6: the file.
+  result.file = fitting::make_rheology_file(result.states[disordered], result.states[ordered]);
+  result.file.measure = data.measure;
+  if (!data.wall.wall_stress.empty()) result.file.wall_friction_ratio = fitting::wall_friction_ratio(data.wall);
+  if (!(result.file.rheology.ordered.q6 > result.file.rheology.disordered.q6))
+    throw Error("fit: the ordered bins' mean q6 does not exceed the disordered bins' (check the thresholds)");
+  return result;
+}
+
+ProfilesFit fit_steady_profiles(const std::vector<const io::Profiles*>& profiles,
+                                const std::vector<std::string>& sources, fitting::FrictionMeasure measure,
+                                const RheologyFitSettings& settings) {
+  TrainingData data;
+  data.measure = measure;
+  for (std::size_t r = 0; r < profiles.size(); ++r)
+    if (profiles[r]->measurement_notes.at("steady_state") == "reached") add_profiles(data, *profiles[r], sources[r]);
+  ProfilesFit fit;
+  fit.selection = fitting::select_bins(data.bins, settings.rules);
+  fit.result = fit_rheology_file(fit.selection, data, settings);
+  return fit;
+}
+
+}  // namespace granflow::pipeline

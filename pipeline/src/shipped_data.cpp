@@ -1,0 +1,43 @@
+#include "granflow/pipeline/shipped_data.hpp"
+
+#include <algorithm>
+
+#include "granflow/io/error.hpp"
+
+namespace granflow::pipeline {
+
+namespace fs = std::filesystem;
+
+std::vector<const io::Profiles*> ProfilesSet::pointers() const {
+  std::vector<const io::Profiles*> p;
+  for (const io::Profiles& profile : profiles) p.push_back(&profile);
+  return p;
+}
+
+ProfilesSet read_profiles_in(const fs::path& folder) {
+  std::vector<fs::path> files;
+  if (fs::is_directory(folder))
+    for (const auto& e : fs::directory_iterator(folder))
+      if (e.path().extension() == ".h5") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ProfilesSet set;
+  for (const fs::path& f : files) {
+    set.paths.push_back(f.string());
+    set.profiles.push_back(io::read_profiles(f.string()));
+  }
+  return set;
+}
+
+ShippedData read_shipped_data(const fs::path& data_folder) {
+  ShippedData data;
+  data.training = read_profiles_in(data_folder / "profiles");
+  if (data.training.profiles.empty()) throw Error("demo: no profiles under " + (data_folder / "profiles").string());
+  data.held_out = read_profiles_in(data_folder / "profiles/validation");
+  for (const ProfilesSet* set : {&data.training, &data.held_out})
+    for (std::size_t r = 0; r < set->profiles.size(); ++r)
+      if (set->profiles[r].measurement_notes.at("steady_state") == "reached")
+        data.steady.push_back(&set->profiles[r]), data.steady_paths.push_back(set->paths[r]);
+  return data;
+}
+
+}  // namespace granflow::pipeline

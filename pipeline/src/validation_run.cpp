@@ -1,0 +1,76 @@
+#include "granflow/pipeline/validation_run.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "granflow/fitting/wall_friction.hpp"
+#include "granflow/io/error.hpp"
+
+namespace granflow::pipeline {
+
+ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::RheologyFile& rheology,
+                                const std::string& source) {
+  continuum::Q6Source q6 = continuum::q6_from_profile_map(profiles);
+  const double mu_pw = profiles.scene.channel.wall_friction;
+  io::Scene scene = profiles.scene;
+  scene.channel.wall_friction = fitting::continuum_wall_friction(rheology, mu_pw);
+  ValidationRun run;
+  run.wall_friction = scene.channel.wall_friction;
+  run.prediction = continuum::predict(scene, rheology.rheology, q6);
+  run.report = continuum::compare_with_dem(profiles, run.prediction.field);
+
+  const Eigen::VectorXd& sets = profiles.set_flow_rate;
+  if (sets.size() >= 2) {
+    const double n = double(sets.size()), mean = sets.mean();
+    const double variance = (sets.array() - mean).square().sum() / (n - 1.0);
+    run.flow_rate_dem_error = std::sqrt(variance / n) / mean;
+  }
+
+  fitting::WallBins wall;
+  wall.add(profiles, source);
+  if (!wall.wall_stress.empty()) run.dem_wall_friction = fitting::wall_friction_ratio(wall).value * mu_pw;
+  if (std::isfinite(run.dem_wall_friction)) {
+    io::Scene own = profiles.scene;
+    own.channel.wall_friction = run.dem_wall_friction;
+    run.flow_rate_error_own_wall =
+        continuum::compare_with_dem(profiles, continuum::predict(own, rheology.rheology, q6).field).flow_rate_rel_error;
+  }
+
+  const auto& ratio = rheology.wall_friction_ratio;
+  if (ratio && ratio->standard_error > 0.0 && !wall.wall_stress.empty()) {
+    auto flow_rate_at = [&](double r) {
+      scene.channel.wall_friction = r * mu_pw;
+      return continuum::predict(scene, rheology.rheology, q6).flow_rate;
+    };
+    const double low = flow_rate_at(ratio->value - ratio->standard_error);
+    const double high = flow_rate_at(ratio->value + ratio->standard_error);
+    // The same relative change on the DEM's bins as on the continuum's grid.
+    run.flow_rate_wall_error = 0.5 * std::abs(low - high) / run.prediction.flow_rate *
+                               run.report.flow_rate_continuum / run.report.flow_rate_dem;
+  }
+  return run;
+}
+
+ValidationRun validate_profiles_in_table(const io::Profiles& profiles, const fitting::RheologyFile& rheology,
+                                         const std::string& source) {
+  try {
+    return validate_profiles(profiles, rheology, source);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::no_solution) throw;
+    ValidationRun failed;
+    failed.failure = e.what();
+    return failed;
+  }
+}
+
+std::vector<NamedValidation> validate_each(const std::vector<const io::Profiles*>& profiles,
+                                           const std::vector<std::string>& sources,
+                                           const fitting::RheologyFile& rheology) {
+  std::vector<NamedValidation> rows;
+  for (std::size_t r = 0; r < profiles.size(); ++r)
+    rows.push_back({std::filesystem::path(sources[r]).stem().string(),
+                    validate_profiles_in_table(*profiles[r], rheology, sources[r])});
+  return rows;
+}
+
+}  // namespace granflow::pipeline
