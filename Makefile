@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps deps-lammps configure build test test-slow bench demo rheology clean
+.PHONY: all deps deps-lammps configure build test test-slow bench bench-report demo rheology clean
 
 all: build
 
@@ -30,6 +30,14 @@ test-slow: build
 
 bench: build
 	cmake --build $(BUILD) -j $(JOBS) --target benchmarks
+
+# Builds and runs the benchmarks, their tables into $(BENCH_REPORT) (scripts/bench_report.sh):
+# quick settings by default (a few minutes), BENCH_FULL=1 for the README's (and engines_bench,
+# which needs LAMMPS); BENCH_ONLY="fit continuum" for some of them. Run it on an idle machine.
+BENCH_REPORT ?= docs/benchmarks.md
+BENCH_FULL ?= 0
+bench-report: bench
+	BUILD=$(BUILD) BENCH_FULL=$(BENCH_FULL) bash scripts/bench_report.sh $(BENCH_REPORT)
 
 demo: build
 	$(BUILD)/cli/granflow demo

@@ -1,7 +1,9 @@
 // Work–precision of the continuum solver: run time against error, over grid sizes, tolerances
 // and both SUNDIALS solvers. 1D: against the analytic Bagnold profile. 2D: the reference paper's
 // cross-section (H = 40, W = 10, μw = 0.1, β = 28°, disordered Table I rheology) against a 4×
-// refined solution. Run: build/bench/continuum_bench [--quick]
+// refined solution. Run: build/bench/continuum_bench [--quick] [--methods kinsol,cvode]
+// (--quick: coarser reference and no ny > 256 in 1D; the CVODE rows of the cross-section take
+// minutes, --methods kinsol leaves them out)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,7 +11,9 @@
 #include <cstring>
 #include <ctime>
 #include <numbers>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "granflow/continuum/prediction.hpp"
 #include "granflow/fitting/rheology_file.hpp"
@@ -59,7 +63,7 @@ Timing best_time(F&& run) {
   return best;
 }
 
-void bagnold_table(const fitting::Rheology& r, bool quick) {
+void bagnold_table(const fitting::Rheology& r, bool quick, const std::vector<std::string>& methods) {
   const double H = 40.0, beta = 28.0 * std::numbers::pi / 180.0;
   const auto& d = r.disordered;
   const double I_beta = fitting::inertial_number_for_friction(std::tan(beta), d);
@@ -70,7 +74,8 @@ void bagnold_table(const fitting::Rheology& r, bool quick) {
   std::printf("\n1D Bagnold profile (H = 40, beta = 28 deg, frictionless walls): error = max|u - u_exact| / u_exact(H)\n");
   std::printf("%-7s %6s %9s %12s %10s %10s %8s %8s\n", "method", "ny", "tolerance", "error", "wall [ms]", "cpu [ms]",
               "Newton", "steps");
-  for (const char* method : {"kinsol", "cvode"}) {
+  for (const std::string& method_name : methods) {
+    const char* method = method_name.c_str();
     for (double tol : {1e-4, 1e-6, 1e-8}) {
       for (int ny : {16, 32, 64, 128, 256, 512, 1024}) {
         if (quick && ny > 256) continue;
@@ -86,7 +91,7 @@ void bagnold_table(const fitting::Rheology& r, bool quick) {
   }
 }
 
-void cross_section_table(const fitting::Rheology& r, bool quick) {
+void cross_section_table(const fitting::Rheology& r, bool quick, const std::vector<std::string>& methods) {
   const int ref_ny = quick ? 160 : 320, ref_nz = quick ? 40 : 80;
   std::printf("\nPaper cross-section (H = 40, W = 10, mu_w = 0.1 Coulomb, beta = 28 deg): errors against %d x %d\n",
               ref_ny, ref_nz);
@@ -97,7 +102,8 @@ void cross_section_table(const fitting::Rheology& r, bool quick) {
     continuum::Prediction ref =
         continuum::predict(scene_of(40.0, "coulomb", 0.1, ref_ny, ref_nz, 1e-8, "kinsol", stretching), r,
                            continuum::uniform_q6(r.disordered.q6));
-    for (const char* method : {"kinsol", "cvode"}) {
+    for (const std::string& method_name : methods) {
+      const char* method = method_name.c_str();
       for (double tol : {1e-3, 1e-4, 1e-6}) {
         for (auto [ny, nz] : {std::pair{20, 6}, std::pair{40, 10}, std::pair{60, 16}, std::pair{80, 20}}) {
           const bool cvode = std::string(method) == "cvode";
@@ -126,9 +132,22 @@ void cross_section_table(const fitting::Rheology& r, bool quick) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  bool quick = false;
+  std::vector<std::string> methods = {"kinsol", "cvode"};
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--quick") == 0) {
+      quick = true;
+    } else if (std::strcmp(argv[a], "--methods") == 0 && a + 1 < argc) {
+      methods.clear();
+      std::stringstream list(argv[++a]);
+      for (std::string m; std::getline(list, m, ',');) methods.push_back(m);
+    } else {
+      std::fprintf(stderr, "usage: continuum_bench [--quick] [--methods kinsol,cvode]\n");
+      return 64;
+    }
+  }
   fitting::Rheology r = table_one();
-  bagnold_table(r, quick);
-  cross_section_table(r, quick);
+  bagnold_table(r, quick, methods);
+  cross_section_table(r, quick, methods);
   return 0;
 }
