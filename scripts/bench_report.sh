@@ -91,7 +91,10 @@ section() {
     echo
   } >>"$tmp"
   local out start=$SECONDS
-  out=$(cd "$work" && "$bin_path/$exe" "$@")
+  if ! out=$(cd "$work" && "$bin_path/$exe" "$@"); then
+    echo "bench-report: $exe $* failed; $output left as it was" >&2
+    return 1
+  fi
   if [[ "$fence" == markdown ]]; then
     printf '%s\n' "$out" >>"$tmp"
   else

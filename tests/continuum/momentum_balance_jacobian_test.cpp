@@ -188,7 +188,7 @@ MomentumBalance make_problem(const Case& sides) {
 
 // A creeping bed (u ~ 1e-3, gradients ~ 1e-3 < ε, wall slip < δ) under a sheared layer whose
 // top is sheared fast enough to pass I_floor; the z profile is not symmetric, and a small
-// non-smooth-looking perturbation makes every gradient distinct.
+// sinusoidal term in the cell index makes every gradient distinct.
 Eigen::VectorXd velocity(const MomentumBalance& mb) {
   const auto& g = mb.grid();
   Eigen::VectorXd u(mb.size());

@@ -187,8 +187,9 @@ TEST(NeighbourList, DenseBedHoldsExactlyThePairsInRangeAcrossThePeriodicBoundary
   NeighbourList list;
   list.build(s, base, box.Lx, box.Lz, kSkin, 1);
   expect_exactly_the_pairs_in_range(list, s, base, box.Lx);
-  // Wrapping and sorting change no pair; the scene is dense (about six neighbours in range per
-  // particle in an FCC bed at this cutoff) and has many pairs through x = 0 ≡ Lx and with the base.
+  // Wrapping and sorting change no pair; the scene is dense (twelve neighbours in range per
+  // particle in a perfect FCC bed at this cutoff, somewhat fewer with the jitter: more than four
+  // pairs per particle) and has many pairs through x = 0 ≡ Lx and with the base.
   EXPECT_EQ(listed(list, s, base, box.Lx).particles, before.particles);
   EXPECT_GT(before.particles.size(), 4 * s.size());
   EXPECT_GT(before.across_x, 40);
