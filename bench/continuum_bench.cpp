@@ -30,7 +30,7 @@ using testing::table_one;
 io::Scene scene_of(double H, const std::string& walls, double mu_w, int ny, int nz, double tolerance,
                    const std::string& method, double stretching = 0.0) {
   io::Scene s = testing::channel_scene(H, 28.0, walls, mu_w, ny, nz, tolerance);
-  s.continuum.method = method;
+  s.continuum.method = io::choice_named<io::SolverMethod>(method);
   s.continuum.stretching = stretching;
   return s;
 }

@@ -37,7 +37,7 @@ continuum::Q6Source q6_source(const std::string& text, const fitting::Rheology& 
 void print_summary(const continuum::Prediction& p, const io::Scene& scene, const std::string& output) {
   const auto& s = p.stats;
   std::printf("outcome                  %s\n", continuum::outcome_name(p.outcome));
-  std::printf("wall friction mu_w       %.4g (%s)\n", scene.channel.wall_friction, scene.continuum.wall_condition.c_str());
+  std::printf("wall friction mu_w       %.4g (%s)\n", scene.channel.wall_friction, io::name_of(scene.continuum.wall_condition));
   std::printf("height H                 %.6g\n", p.height);
   std::printf("flow rate (int phi vx)   %.6g\n", p.flow_rate);
   std::printf("surface centre velocity  %.6g\n", p.surface_centre_velocity);
@@ -49,7 +49,7 @@ void print_summary(const continuum::Prediction& p, const io::Scene& scene, const
     std::printf("regularisation limited   %s\n", p.regularisation_limited_by.c_str());
   std::printf("solver                   %s on %s; %ld Newton iterations, %ld Jacobians, %ld time steps, "
               "%d continuation steps, %d phi updates\n",
-              s.method.empty() ? "none" : s.method.c_str(), p.reduction.c_str(), s.newton_iterations,
+              s.method.empty() ? "none" : s.method.c_str(), continuum::name_of(p.reduction), s.newton_iterations,
               s.jacobian_evaluations, s.time_steps, s.continuation_steps, s.phi_iterations);
   std::printf("run time                 %.3g ms\n", 1e3 * p.run_time_seconds);
   std::printf("wrote                    %s\n", output.c_str());
@@ -63,7 +63,7 @@ void run_predict(const PredictOptions& options, const Invocation& invocation) {
   // The wall friction of the continuum's Coulomb law: the rheology file's effective one.
   scene.channel.wall_friction = fitting::continuum_wall_friction(rheology, scene.channel.wall_friction);
   continuum::Prediction p = continuum::predict(scene, rheology.rheology, q6);
-  if (p.outcome == continuum::Outcome::local_model_breakdown && scene.continuum.breakdown != "extend")
+  if (p.outcome == continuum::Outcome::local_model_breakdown && scene.continuum.breakdown != io::BreakdownPolicy::extend)
     throw Error(p.breakdown.text + "; set [continuum] breakdown = \"extend\" for the well-posed extension; " +
                     options.output_path + " was not written",
                 ErrorKind::no_solution);

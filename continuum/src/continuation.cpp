@@ -20,12 +20,12 @@ void steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, const Cont
                   SolverStats& stats, std::unique_ptr<KinsolSteadySolver>& newton) {
   SteadyTolerance tolerance{options.tolerance, 200};
   if (!newton || &newton->problem() != &problem) newton = std::make_unique<KinsolSteadySolver>(problem);
-  if (options.method != "cvode") {
+  if (options.method != io::SolverMethod::cvode) {
     if (newton->solve(u, tolerance, stats)) {
       note_method(stats, "kinsol");
       return;
     }
-    if (options.method == "kinsol") {
+    if (options.method == io::SolverMethod::kinsol) {
       std::ostringstream s;
       s << "no steady state found: KINSOL Newton did not converge at regularisation " << problem.epsilon()
         << " (try [continuum] method = \"auto\" or \"cvode\")";
@@ -40,7 +40,7 @@ void steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, const Cont
     u = v;
     return;
   }
-  if (options.method == "auto" && newton->solve(v, tolerance, stats)) {
+  if (options.method == io::SolverMethod::automatic && newton->solve(v, tolerance, stats)) {
     u = v;
     return;
   }
@@ -54,7 +54,7 @@ void steady_solve(const MomentumBalance& problem, Eigen::VectorXd& u, const Cont
 
 ContinuationOptions newton_first(const ContinuationOptions& options) {
   ContinuationOptions newton = options;
-  if (options.method == "auto") newton.method = "kinsol";
+  if (options.method == io::SolverMethod::automatic) newton.method = io::SolverMethod::kinsol;
   return newton;
 }
 
@@ -103,7 +103,7 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
     Eigen::VectorXd u_kept = u, phi_kept = problem.phi();
     // CVODE alone cannot follow the regularised Coulomb wall and yield below some ε in 2D (the
     // right-hand side turns non-smooth on the scale δ and its steps collapse): it gets one try.
-    const bool last_try = level == 0 || halvings == kStepHalvings || options.method == "cvode";
+    const bool last_try = level == 0 || halvings == kStepHalvings || options.method == io::SolverMethod::cvode;
     try {
       solve_level(problem, u, last_try ? options : newton_only, result.stats, &solver);
     } catch (const Error& e) {

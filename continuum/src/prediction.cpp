@@ -34,25 +34,25 @@ Physics physics_of(const io::Scene& scene) {
   p.width = scene.channel.width;
   p.length = scene.channel.length;
   p.mu_w = scene.channel.wall_friction;
-  const std::string& w = scene.continuum.wall_condition;
-  p.wall = w == "no_slip" ? SideCondition::no_slip
-           : w == "frictionless" || p.mu_w == 0.0 ? SideCondition::frictionless
-                                                   : SideCondition::coulomb;
+  const io::WallCondition w = scene.continuum.wall_condition;
+  p.wall = w == io::WallCondition::no_slip                                 ? SideCondition::no_slip
+           : w == io::WallCondition::frictionless || p.mu_w == 0.0 ? SideCondition::frictionless
+                                                                   : SideCondition::coulomb;
   return p;
 }
 
 // Which reduced problem the scene allows (see prediction.hpp).
-std::string reduction_for(const Physics& p, const io::SectionMap& q6, bool allowed) {
-  if (!allowed) return "full_width";
+Reduction reduction_for(const Physics& p, const io::SectionMap& q6, bool allowed) {
+  if (!allowed) return Reduction::full_width;
   const int nz = static_cast<int>(q6.cols());
   bool z_independent = p.wall == SideCondition::frictionless;
   for (int j = 0; j < q6.rows() && z_independent; ++j)
     for (int k = 1; k < nz; ++k) z_independent = z_independent && q6(j, k) == q6(j, 0);
-  if (z_independent) return "1d";
+  if (z_independent) return Reduction::one_d;
   bool symmetric = nz % 2 == 0;
   for (int j = 0; j < q6.rows() && symmetric; ++j)
     for (int k = 0; k < nz / 2; ++k) symmetric = symmetric && std::abs(q6(j, k) - q6(j, nz - 1 - k)) <= 1e-12;
-  return symmetric ? "half_width" : "full_width";
+  return symmetric ? Reduction::half_width : Reduction::full_width;
 }
 
 MomentumBalanceSpec spec_for(const Physics& p, const CrossSectionGrid& grid, SideCondition west, SideCondition east,
@@ -70,19 +70,65 @@ MomentumBalanceSpec spec_for(const Physics& p, const CrossSectionGrid& grid, Sid
   return s;
 }
 
+// The rheology on the full grid at one height: the grid, its q6 map and each cell's law.
+struct SectionLaws {
+  CrossSectionGrid grid;
+  io::SectionMap q6;
+  std::vector<LocalRheology> laws;
+};
+
+SectionLaws section_laws(const io::Scene& scene, const Physics& p, const fitting::Rheology& rheology,
+                         const Q6Source& q6, double height) {
+  const auto& cs = scene.continuum;
+  const int ny = static_cast<int>(cs.ny), nz = static_cast<int>(cs.nz);
+  SectionLaws s;
+  s.grid = make_grid(ny, nz, height, -0.5 * p.width, 0.5 * p.width, cs.stretching, true, true);
+  s.q6 = q6_on_grid(q6, s.grid);
+  for (int j = 0; j < ny; ++j)
+    for (int k = 0; k < nz; ++k) {
+      LocalRheology law = LocalRheology::at(rheology, s.q6(j, k), cs.phi_floor);
+      const auto& lp = law.p;
+      if (!(lp.mu_m > lp.mu_s && lp.I0 > 0.0 && lp.b > 0.0 && lp.a >= 0.0 && lp.phi_max > cs.phi_floor))
+        throw Error(q6.source + ": q6 = " + number(s.q6(j, k)) +
+                        " gives a rheology without μm > μs > 0, I0 > 0, b > 0, φmax > phi_floor (extrapolated too far)",
+                    ErrorKind::bad_input);
+      s.laws.push_back(law);
+    }
+  return s;
+}
+
+// No steady state: at the free surface P → 0, the walls carry nothing, and a layer whose stress
+// ratio tan β is at least μm everywhere accelerates.
+void require_steady_state_possible(const Physics& p, const SectionLaws& section) {
+  double mu_m_max = 0.0;
+  for (const auto& law : section.laws) mu_m_max = std::max(mu_m_max, law.p.mu_m);
+  const double tan_beta = std::tan(p.beta);
+  if (tan_beta >= mu_m_max)
+    throw Error("no steady state: tan β = " + number(tan_beta) + " ≥ μm = " + number(mu_m_max) +
+                    " everywhere, and the walls cannot hold the surface layer (P → 0 there): the flow accelerates",
+                ErrorKind::no_solution);
+}
+
+// Gravity cannot overcome μs anywhere (or there is no gravity along the slope).
+bool everywhere_at_rest(const Physics& p, const SectionLaws& section) {
+  double mu_s_min = HUGE_VAL;
+  for (const auto& law : section.laws) mu_s_min = std::min(mu_s_min, law.p.mu_s);
+  return std::tan(p.beta) <= mu_s_min || p.g_sin == 0.0;
+}
+
 // The solved problem: its grid, its sides, and the laws of the full-grid columns it stands for.
-MomentumBalance build_reduced(const std::string& reduction, const Physics& p, const io::Scene& scene, double H,
-                      const std::vector<LocalRheology>& full_laws) {
+MomentumBalance build_reduced(Reduction reduction, const Physics& p, const io::Scene& scene, double H,
+                              const std::vector<LocalRheology>& full_laws) {
   const int ny = static_cast<int>(scene.continuum.ny), nz = static_cast<int>(scene.continuum.nz);
   const double s = scene.continuum.stretching;
   std::vector<int> columns;
   CrossSectionGrid grid;
   SideCondition west = p.wall, east = p.wall;
-  if (reduction == "1d") {
+  if (reduction == Reduction::one_d) {
     grid = make_grid(ny, 1, H, -0.5 * p.width, 0.5 * p.width, s, false, false);
     columns = {0};
     west = east = SideCondition::frictionless;
-  } else if (reduction == "half_width") {
+  } else if (reduction == Reduction::half_width) {
     grid = make_grid(ny, nz / 2, H, 0.0, 0.5 * p.width, s, false, true);
     for (int k = 0; k < nz / 2; ++k) columns.push_back(nz / 2 + k);
     west = SideCondition::symmetry;
@@ -126,250 +172,236 @@ double full_width_volume(const MomentumBalance& problem, double full_width) {
   return v * full_width / g.width();
 }
 
-}  // namespace
+// Everything the steady solve works on: the scene's inputs, the height (given, or iterated from the
+// particle count), the full-grid laws at that height, and the reduced problem with its state.
+struct SteadySolve {
+  const io::Scene& scene;
+  const fitting::Rheology& rheology;
+  const Q6Source& q6;
+  Physics p;
+  Reduction reduction = Reduction::full_width;
+  bool height_from_count = false;
+  double particle_volume = 0.0;
+  double H = 0.0;
+  SectionLaws section;
+  MomentumBalance reduced;
+  Eigen::VectorXd u, phi;
 
-const char* outcome_name(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::flowing: return "flowing";
-    case Outcome::static_bed: return "static_bed";
-    case Outcome::local_model_breakdown: return "local_model_breakdown";
+  // H ← H V_particles / (Lx ∫∫ φ): the height the particle count fills at the current φ.
+  double height_for_mass() const { return H * particle_volume / (p.length * full_width_volume(reduced, p.width)); }
+  // The laws and the reduced problem rebuilt at a new height, φ kept (same grid, walls and
+  // Jacobian pattern: the reduced problem keeps its address, so one KINSOL set-up serves all).
+  void rebuild_at(double height, const Eigen::VectorXd& phi_kept) {
+    H = height;
+    section = section_laws(scene, p, rheology, q6, H);
+    reduced = build_reduced(reduction, p, scene, H, section.laws);
+    reduced.set_phi(phi_kept);
   }
-  return "unknown";
+};
+
+// H: given, or a first estimate from the particle volume at the mean φmax.
+double initial_height(const io::Scene& scene, const fitting::Rheology& rheology, double particle_volume) {
+  if (scene.continuum.height) return *scene.continuum.height;
+  return height_for_volume(particle_volume, scene.channel.length, scene.channel.width,
+                           0.5 * (rheology.disordered.phi_max + rheology.ordered.phi_max));
 }
 
-Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
-                   const PredictionOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const Physics p = physics_of(scene);
-  const auto& cs = scene.continuum;
-  const int ny = static_cast<int>(cs.ny), nz = static_cast<int>(cs.nz);
-  const double tan_beta = std::tan(p.beta);
+// At rest everywhere: u = 0, φ = φ(0) = φmax, lithostatic P; H from the mass at that φ.
+void solve_at_rest(SteadySolve& s) {
+  s.u.setZero();
+  for (int c = 0; c < s.reduced.size(); ++c) s.phi[c] = s.reduced.spec().cell_laws[c].phi(0.0);
+  s.reduced.set_phi(s.phi);
+  if (s.height_from_count)
+    s.rebuild_at(s.H * (s.particle_volume / (s.p.length * full_width_volume(s.reduced, s.p.width))), s.phi);
+}
 
-  // H: given, or a first estimate from the particle volume at the mean φmax.
-  const bool height_from_count = !cs.height.has_value();
-  const double particle_volume =
-      total_particle_volume(scene.particles.count, scene.particles.diameter, scene.particles.polydispersity);
-  double H = height_from_count
-                 ? height_for_volume(particle_volume, p.length, p.width,
-                                     0.5 * (rheology.disordered.phi_max + rheology.ordered.phi_max))
-                 : *cs.height;
-
-  auto laws_at = [&](double height, io::SectionMap& q6_full, CrossSectionGrid& full_grid) {
-    full_grid = make_grid(ny, nz, height, -0.5 * p.width, 0.5 * p.width, cs.stretching, true, true);
-    q6_full = q6_on_grid(q6, full_grid);
-    std::vector<LocalRheology> laws;
-    for (int j = 0; j < ny; ++j)
-      for (int k = 0; k < nz; ++k) {
-        LocalRheology law = LocalRheology::at(rheology, q6_full(j, k), cs.phi_floor);
-        const auto& lp = law.p;
-        if (!(lp.mu_m > lp.mu_s && lp.I0 > 0.0 && lp.b > 0.0 && lp.a >= 0.0 && lp.phi_max > cs.phi_floor))
-          throw Error(q6.source + ": q6 = " + number(q6_full(j, k)) +
-                          " gives a rheology without μm > μs > 0, I0 > 0, b > 0, φmax > phi_floor (extrapolated too far)",
-                      ErrorKind::bad_input);
-        laws.push_back(law);
-      }
-    return laws;
-  };
-  io::SectionMap q6_full;
-  CrossSectionGrid full_grid;
-  std::vector<LocalRheology> full_laws = laws_at(H, q6_full, full_grid);
-
-  double mu_s_min = HUGE_VAL, mu_m_max = 0.0;
-  for (const auto& law : full_laws) {
-    mu_s_min = std::min(mu_s_min, law.p.mu_s);
-    mu_m_max = std::max(mu_m_max, law.p.mu_m);
+// The steady flow: continuation of the regularisation from the Bagnold guess, then the mass
+// balance for H, each new height re-solved at the final ε — by Newton from the last height's
+// state, or where Newton cannot follow, by the continuation again from that state.
+ContinuationResult solve_flowing(SteadySolve& s, const ContinuationOptions& copt) {
+  s.reduced.set_phi(s.phi);
+  std::unique_ptr<KinsolSteadySolver> newton;
+  ContinuationResult cr = solve_with_continuation(s.reduced, s.u, copt, &newton);
+  for (int iteration = 0; s.height_from_count; ++iteration) {
+    const double H_new = s.height_for_mass();
+    if (std::abs(H_new - s.H) <= 1e-12 * s.H) break;
+    if (iteration == 50)
+      throw Error("no steady state found: the height from the particle count did not settle", ErrorKind::no_solution);
+    Eigen::VectorXd phi_kept = s.reduced.phi();
+    s.u *= std::pow(H_new / s.H, 1.5);  // the Bagnold scaling of the velocity with depth
+    s.rebuild_at(H_new, phi_kept);
+    s.reduced.set_regularisation(cr.epsilon, cr.epsilon * s.p.d);
+    const Eigen::VectorXd u_start = s.u;
+    try {
+      solve_level(s.reduced, s.u, newton_first(copt), cr.stats, &newton);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::no_solution) throw;
+      s.u = u_start;
+      s.reduced.set_phi(phi_kept);
+      const SolverStats so_far = cr.stats;
+      cr = solve_with_continuation(s.reduced, s.u, copt, &newton);
+      SolverStats total = so_far;
+      cr.stats = total += cr.stats;
+    }
   }
-  // No steady state: at the free surface P → 0, the walls carry nothing, and a layer whose stress
-  // ratio tan β is at least μm everywhere accelerates.
-  if (tan_beta >= mu_m_max)
-    throw Error("no steady state: tan β = " + number(tan_beta) + " ≥ μm = " + number(mu_m_max) +
-                    " everywhere, and the walls cannot hold the surface layer (P → 0 there): the flow accelerates",
-                ErrorKind::no_solution);
+  return cr;
+}
 
-  Prediction result;
-  result.reduction = reduction_for(p, q6_full, options.reduce);
-  const bool all_static = tan_beta <= mu_s_min || p.g_sin == 0.0;
-
-  ContinuationOptions copt;
-  copt.method = cs.method;
-  copt.tolerance = cs.tolerance;
-  copt.regularisation = cs.regularisation;
-  copt.progress = options.progress;
-
-  MomentumBalance reduced = build_reduced(result.reduction, p, scene, H, full_laws);
+// The solution on the full ny × nz grid: the solved columns mapped back (mirrored for half the
+// width, repeated for 1D), and the full problem at the final regularisation for the diagnostics.
+struct FullSection {
   Eigen::VectorXd u, phi;
-  bagnold_guess(reduced, p, u, phi);
-  if (all_static) {
-    // gravity cannot overcome μs anywhere: rest, φ = φ(0) = φmax, lithostatic P
-    u.setZero();
-    for (int c = 0; c < reduced.size(); ++c) phi[c] = reduced.spec().cell_laws[c].phi(0.0);
-    reduced.set_phi(phi);
-    if (height_from_count) {
-      double v = full_width_volume(reduced, p.width);
-      H *= particle_volume / (p.length * v);
-      full_laws = laws_at(H, q6_full, full_grid);
-      reduced = build_reduced(result.reduction, p, scene, H, full_laws);
-      reduced.set_phi(phi);
-    }
-    result.outcome = Outcome::static_bed;
-  } else {
-    reduced.set_phi(phi);
-    // The height iteration rebuilds `reduced` in place on the same grid and walls, hence with the
-    // same Jacobian pattern: one KINSOL set-up (and KLU analysis) serves every solve.
-    std::unique_ptr<KinsolSteadySolver> newton;
-    ContinuationResult cr = solve_with_continuation(reduced, u, copt, &newton);
-    // Mass balance: H ← H V_particles / (Lx ∫∫ φ), re-solved at the final regularisation.
-    for (int iteration = 0; height_from_count; ++iteration) {
-      double v = full_width_volume(reduced, p.width);
-      double H_new = H * particle_volume / (p.length * v);
-      if (std::abs(H_new - H) <= 1e-12 * H) break;
-      if (iteration == 50)
-        throw Error("no steady state found: the height from the particle count did not settle", ErrorKind::no_solution);
-      Eigen::VectorXd phi_kept = reduced.phi();
-      u *= std::pow(H_new / H, 1.5);  // the Bagnold scaling of the velocity with depth
-      H = H_new;
-      full_laws = laws_at(H, q6_full, full_grid);
-      reduced = build_reduced(result.reduction, p, scene, H, full_laws);
-      reduced.set_phi(phi_kept);
-      reduced.set_regularisation(cr.epsilon, cr.epsilon * p.d);
-      // Newton from the last height's state at the final ε; where it does not reach the new
-      // height's, the continuation runs again from that state (with its step control).
-      const Eigen::VectorXd u_start = u;
-      try {
-        solve_level(reduced, u, newton_first(copt), cr.stats, &newton);
-      } catch (const Error& e) {
-        if (e.kind() != ErrorKind::no_solution) throw;
-        u = u_start;
-        reduced.set_phi(phi_kept);
-        const SolverStats so_far = cr.stats;
-        cr = solve_with_continuation(reduced, u, copt, &newton);
-        SolverStats total = so_far;
-        cr.stats = total += cr.stats;
-      }
-    }
-    result.stats = cr.stats;
-    result.regularisation = cr.epsilon;
-    result.regularisation_flow_rate_change = cr.flow_rate_change;
-    result.regularisation_limited_by = cr.regularisation_limited_by;
-  }
+  MomentumBalance problem;
+};
 
-  // The full grid: map the solved columns back, then every diagnostic on the full problem.
-  const MomentumBalance& solved = reduced;
+FullSection on_full_grid(const SteadySolve& s) {
+  const int ny = static_cast<int>(s.scene.continuum.ny), nz = static_cast<int>(s.scene.continuum.nz);
+  const MomentumBalance& solved = s.reduced;
   Eigen::VectorXd u_full(ny * nz), phi_full(ny * nz);
   for (int j = 0; j < ny; ++j) {
     for (int k = 0; k < nz; ++k) {
       int source;
-      if (result.reduction == "1d") source = 0;
-      else if (result.reduction == "half_width") source = k >= nz / 2 ? k - nz / 2 : nz / 2 - 1 - k;
+      if (s.reduction == Reduction::one_d) source = 0;
+      else if (s.reduction == Reduction::half_width) source = k >= nz / 2 ? k - nz / 2 : nz / 2 - 1 - k;
       else source = k;
-      u_full[j * nz + k] = u[solved.grid().index(j, source)];
+      u_full[j * nz + k] = s.u[solved.grid().index(j, source)];
       phi_full[j * nz + k] = solved.phi()[solved.grid().index(j, source)];
     }
   }
-  MomentumBalance full(spec_for(p, full_grid, p.wall, p.wall, full_laws));
-  full.set_phi(phi_full);
-  full.set_regularisation(std::max(solved.epsilon(), 1e-300), std::max(solved.slip_delta(), 1e-300));
+  FullSection full{u_full, phi_full, MomentumBalance(spec_for(s.p, s.section.grid, s.p.wall, s.p.wall, s.section.laws))};
+  full.problem.set_phi(phi_full);
+  full.problem.set_regularisation(std::max(solved.epsilon(), 1e-300), std::max(solved.slip_delta(), 1e-300));
+  return full;
+}
 
-  Eigen::VectorXd I = full.cell_mean(u_full.data(), &FaceFlux::I);
-  Eigen::VectorXd shear_rate = full.cell_mean(u_full.data(), &FaceFlux::shear_rate);
-  Eigen::VectorXd stress_ratio = full.cell_mean(u_full.data(), &FaceFlux::stress_ratio);
-  std::vector<bool> is_static(ny * nz);
+// Cell means of the face quantities, and which cells are static (stress ratio below μs).
+struct CellDiagnostics {
+  Eigen::VectorXd I, shear_rate, stress_ratio;
+  std::vector<bool> is_static;
+};
+
+CellDiagnostics cell_diagnostics(FullSection& full, const std::vector<LocalRheology>& laws, Prediction& result) {
+  const int cells = static_cast<int>(full.u.size());
+  CellDiagnostics d;
+  d.I = full.problem.cell_mean(full.u.data(), &FaceFlux::I);
+  d.shear_rate = full.problem.cell_mean(full.u.data(), &FaceFlux::shear_rate);
+  d.stress_ratio = full.problem.cell_mean(full.u.data(), &FaceFlux::stress_ratio);
+  d.is_static.resize(cells);
   bool every_cell_static = true;
-  for (int c = 0; c < ny * nz; ++c) {
-    is_static[c] = result.outcome == Outcome::static_bed || stress_ratio[c] < full_laws[c].p.mu_s;
-    every_cell_static = every_cell_static && is_static[c];
+  for (int c = 0; c < cells; ++c) {
+    d.is_static[c] = result.outcome == Outcome::static_bed || d.stress_ratio[c] < laws[c].p.mu_s;
+    every_cell_static = every_cell_static && d.is_static[c];
   }
   if (every_cell_static) {
     result.outcome = Outcome::static_bed;
-    u_full.setZero();
-    I.setZero();
-    shear_rate.setZero();
+    full.u.setZero();
+    d.I.setZero();
+    d.shear_rate.setZero();
   }
+  return d;
+}
 
-  // Breakdown: faces whose inertial number went past the end of the dense law.
-  if (result.outcome != Outcome::static_bed) {
-    double worst = 0.0;
-    for (std::size_t i = 0; i < full.faces().size(); ++i) {
-      FaceFlux f = full.flux(i, u_full.data());
-      const LocalRheology& law = full.face_law(full.faces()[i]);
-      if (!(f.I > law.I_floor)) continue;
-      ++result.breakdown.faces;
-      double excess = f.I / law.I_floor;
-      if (excess > worst) {
-        worst = excess;
-        auto& b = result.breakdown;
-        b.y = full.faces()[i].y;
-        b.z = full.faces()[i].z;
-        b.stress_ratio = f.stress_ratio;
-        b.mu_m = law.p.mu_m;
-        b.inertial_number = f.I;
-        b.I_floor = law.I_floor;
-      }
-    }
-    if (result.breakdown.faces > 0) {
-      result.outcome = Outcome::local_model_breakdown;
+// Breakdown: faces whose inertial number went past the end of the dense law.
+void find_breakdown(const FullSection& full, double phi_floor, Prediction& result) {
+  if (result.outcome == Outcome::static_bed) return;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < full.problem.faces().size(); ++i) {
+    FaceFlux f = full.problem.flux(i, full.u.data());
+    const LocalRheology& law = full.problem.face_law(full.problem.faces()[i]);
+    if (!(f.I > law.I_floor)) continue;
+    ++result.breakdown.faces;
+    double excess = f.I / law.I_floor;
+    if (excess > worst) {
+      worst = excess;
       auto& b = result.breakdown;
-      b.text = "local model breaks down: the flow demands a stress ratio " + number(b.stress_ratio) +
-               " at y = " + number(b.y) + ", z = " + number(b.z) + " (μm(q6) = " + number(b.mu_m) + "), I = " +
-               number(b.inertial_number) + " beyond I = " + number(b.I_floor) + " where φ(I) falls to phi_floor = " +
-               number(cs.phi_floor) + ", on " + std::to_string(b.faces) + " faces";
+      b.y = full.problem.faces()[i].y;
+      b.z = full.problem.faces()[i].z;
+      b.stress_ratio = f.stress_ratio;
+      b.mu_m = law.p.mu_m;
+      b.inertial_number = f.I;
+      b.I_floor = law.I_floor;
     }
   }
+  if (result.breakdown.faces > 0) {
+    result.outcome = Outcome::local_model_breakdown;
+    auto& b = result.breakdown;
+    b.text = "local model breaks down: the flow demands a stress ratio " + number(b.stress_ratio) + " at y = " +
+             number(b.y) + ", z = " + number(b.z) + " (μm(q6) = " + number(b.mu_m) + "), I = " +
+             number(b.inertial_number) + " beyond I = " + number(b.I_floor) +
+             " where φ(I) falls to phi_floor = " + number(phi_floor) + ", on " + std::to_string(b.faces) + " faces";
+  }
+}
 
-  // Forces per unit length downslope and the walls.
-  const auto& g = full.grid();
-  Eigen::VectorXd left_slip = Eigen::VectorXd::Zero(ny), right_slip = Eigen::VectorXd::Zero(ny);
-  Eigen::VectorXd left_stress = Eigen::VectorXd::Zero(ny), right_stress = Eigen::VectorXd::Zero(ny);
-  Eigen::VectorXd wall_pressure(ny);
+// The walls' slip and traction per row, and the forces per unit length downslope on the layer:
+// gravity ∫∫ ρp φ g sin β, the base's and the walls' (their balance is the steady state's check).
+struct WallProfiles {
+  Eigen::VectorXd left_slip, right_slip, left_stress, right_stress, pressure;
+};
+
+WallProfiles walls_and_forces(const FullSection& full, const Physics& p, Prediction& result) {
+  const auto& g = full.problem.grid();
+  const int ny = g.ny(), nz = g.nz();
+  WallProfiles w{Eigen::VectorXd::Zero(ny), Eigen::VectorXd::Zero(ny), Eigen::VectorXd::Zero(ny),
+                 Eigen::VectorXd::Zero(ny), Eigen::VectorXd(ny)};
   for (int j = 0; j < ny; ++j) {
     int cl = g.index(j, 0), cr = g.index(j, nz - 1);
-    wall_pressure[j] = 0.5 * (full.pressure().at_cells[cl] + full.pressure().at_cells[cr]);
+    w.pressure[j] = 0.5 * (full.problem.pressure().at_cells[cl] + full.problem.pressure().at_cells[cr]);
     if (p.wall != SideCondition::no_slip) {
-      left_slip[j] = u_full[cl];
-      right_slip[j] = u_full[cr];
+      w.left_slip[j] = full.u[cl];
+      w.right_slip[j] = full.u[cr];
     }
     if (p.wall == SideCondition::coulomb) {
-      left_stress[j] = full.coulomb_stress(cl, u_full.data());
-      right_stress[j] = full.coulomb_stress(cr, u_full.data());
+      w.left_stress[j] = full.problem.coulomb_stress(cl, full.u.data());
+      w.right_stress[j] = full.problem.coulomb_stress(cr, full.u.data());
     }
   }
-  for (std::size_t i = 0; i < full.faces().size(); ++i) {
-    const ViscousFace& f = full.faces()[i];
+  for (std::size_t i = 0; i < full.problem.faces().size(); ++i) {
+    const ViscousFace& f = full.problem.faces()[i];
     if (f.lower >= 0 && f.upper >= 0) continue;
-    double tau = full.flux(i, u_full.data()).tau;
+    double tau = full.problem.flux(i, full.u.data()).tau;
     if (f.y_face >= 0) {
       result.base_force += tau * f.area;  // base: the cell above receives −τ A
     } else {
       int j = 0;
       while (j < ny - 1 && g.y[j] < f.y) ++j;
-      if (f.upper >= 0) left_stress[j] = tau;  // west no-slip wall
-      else right_stress[j] = -tau;             // east no-slip wall
+      if (f.upper >= 0) w.left_stress[j] = tau;  // west no-slip wall
+      else w.right_stress[j] = -tau;             // east no-slip wall
     }
   }
-  for (int j = 0; j < ny; ++j) result.wall_force += (left_stress[j] + right_stress[j]) * g.dy(j);
+  for (int j = 0; j < ny; ++j) result.wall_force += (w.left_stress[j] + w.right_stress[j]) * g.dy(j);
   for (int j = 0; j < ny; ++j)
     for (int k = 0; k < nz; ++k)
-      result.gravity_force += p.rho_p * phi_full[g.index(j, k)] * p.g_sin * g.dy(j) * g.dz(k);
-  result.max_wall_slip = std::max(left_slip.cwiseAbs().maxCoeff(), right_slip.cwiseAbs().maxCoeff());
+      result.gravity_force += p.rho_p * full.phi[g.index(j, k)] * p.g_sin * g.dy(j) * g.dz(k);
+  result.max_wall_slip = std::max(w.left_slip.cwiseAbs().maxCoeff(), w.right_slip.cwiseAbs().maxCoeff());
+  return w;
+}
 
-  // Centre line: the middle column, or the two beside the centre for even nz.
+// The centre line (the middle column, or the two beside the centre for even nz): surface
+// velocity and the top of the fixed bed; and the flow rate Q = ∫∫ φ u dy dz.
+void centre_line_and_flow_rate(const FullSection& full, const std::vector<bool>& is_static, Prediction& result) {
+  const auto& g = full.problem.grid();
+  const int ny = g.ny(), nz = g.nz();
   std::vector<int> centre = nz % 2 ? std::vector<int>{nz / 2} : std::vector<int>{nz / 2 - 1, nz / 2};
-  for (int k : centre) result.surface_centre_velocity += u_full[g.index(ny - 1, k)] / static_cast<double>(centre.size());
+  for (int k : centre) result.surface_centre_velocity += full.u[g.index(ny - 1, k)] / static_cast<double>(centre.size());
   for (int j = 0; j < ny; ++j) {
     bool bed = true;
     for (int k : centre) bed = bed && is_static[g.index(j, k)];
     if (!bed) break;
     result.fixed_bed_height = g.y_faces[j + 1];
   }
-  result.height = H;
   for (int c = 0; c < ny * nz; ++c) {
     int j = c / nz, k = c % nz;
-    result.flow_rate += phi_full[c] * u_full[c] * g.dy(j) * g.dz(k);  // ∫∫ φ u dy dz
+    result.flow_rate += full.phi[c] * full.u[c] * g.dy(j) * g.dz(k);  // ∫∫ φ u dy dz
   }
+}
 
-  // The field file.
+// The field file (docs/formats.md "Field"): maps, wall profiles, attributes and notes.
+void write_field(const SteadySolve& s, const FullSection& full, const CellDiagnostics& d, const WallProfiles& w,
+                 Prediction& result) {
+  const auto& g = full.problem.grid();
+  const int ny = g.ny(), nz = g.nz();
   io::Field& field = result.field;
-  field.scene = scene;
+  field.scene = s.scene;
   field.y = g.y;
   field.z = g.z;
   auto as_map = [&](const Eigen::VectorXd& v) {
@@ -378,23 +410,23 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
       for (int k = 0; k < nz; ++k) m(j, k) = v[g.index(j, k)];
     return m;
   };
-  Eigen::VectorXd mu_map = stress_ratio, bed_map(ny * nz);
-  for (int c = 0; c < ny * nz; ++c) bed_map[c] = is_static[c] ? 1.0 : 0.0;
-  field.maps["vx"] = as_map(u_full);
-  field.maps["phi"] = as_map(phi_full);
-  field.maps["pressure"] = as_map(full.pressure().at_cells);
-  field.maps["inertial_number"] = as_map(I);
-  field.maps["mu"] = as_map(mu_map);
-  field.maps["q6"] = q6_full;
-  field.maps["shear_rate"] = as_map(shear_rate);
+  Eigen::VectorXd bed_map(ny * nz);
+  for (int c = 0; c < ny * nz; ++c) bed_map[c] = d.is_static[c] ? 1.0 : 0.0;
+  field.maps["vx"] = as_map(full.u);
+  field.maps["phi"] = as_map(full.phi);
+  field.maps["pressure"] = as_map(full.problem.pressure().at_cells);
+  field.maps["inertial_number"] = as_map(d.I);
+  field.maps["mu"] = as_map(d.stress_ratio);
+  field.maps["q6"] = s.section.q6;
+  field.maps["shear_rate"] = as_map(d.shear_rate);
   field.maps["fixed_bed"] = as_map(bed_map);
-  field.wall["left_slip"] = left_slip;
-  field.wall["right_slip"] = right_slip;
-  field.wall["left_stress"] = left_stress;
-  field.wall["right_stress"] = right_stress;
-  field.wall["pressure"] = wall_pressure;
+  field.wall["left_slip"] = w.left_slip;
+  field.wall["right_slip"] = w.right_slip;
+  field.wall["left_stress"] = w.left_stress;
+  field.wall["right_stress"] = w.right_stress;
+  field.wall["pressure"] = w.pressure;
   auto& a = field.attributes;
-  a["height"] = H;
+  a["height"] = s.H;
   a["flow_rate"] = result.flow_rate;
   a["surface_centre_velocity"] = result.surface_centre_velocity;
   a["fixed_bed_height"] = result.fixed_bed_height;
@@ -423,13 +455,79 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
   if (result.outcome == Outcome::local_model_breakdown)
     notes["outcome_detail"] = result.breakdown.text + "; the field is the well-posed extension (phi floor, μ(I) continued linearly)";
   notes["method"] = result.stats.method.empty() ? "none" : result.stats.method;
-  notes["reduction"] = result.reduction;
+  notes["reduction"] = name_of(result.reduction);
   if (!result.regularisation_limited_by.empty()) notes["regularisation_limited_by"] = result.regularisation_limited_by;
-  notes["q6_source"] = q6.source;
-  notes["height_source"] = height_from_count ? "particle count (mass balance)" : "[continuum] height";
+  notes["q6_source"] = s.q6.source;
+  notes["height_source"] = s.height_from_count ? "particle count (mass balance)" : "[continuum] height";
   notes["flow_rate_definition"] = "integral of phi * vx over the cross-section";
+}
+
+}  // namespace
+
+const char* outcome_name(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::flowing: return "flowing";
+    case Outcome::static_bed: return "static_bed";
+    case Outcome::local_model_breakdown: return "local_model_breakdown";
+  }
+  return "unknown";
+}
+
+const char* name_of(Reduction reduction) {
+  switch (reduction) {
+    case Reduction::one_d: return "1d";
+    case Reduction::half_width: return "half_width";
+    case Reduction::full_width: return "full_width";
+  }
+  return "unknown";
+}
+
+Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
+                   const PredictionOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto& cs = scene.continuum;
+  const double particle_volume =
+      total_particle_volume(scene.particles.count, scene.particles.diameter, scene.particles.polydispersity);
+  const Physics p = physics_of(scene);
+  const double H = initial_height(scene, rheology, particle_volume);
+  SectionLaws section = section_laws(scene, p, rheology, q6, H);
+  require_steady_state_possible(p, section);
+
+  // Set up: the problem the scene needs (1D, half or full width) and the Bagnold guess.
+  Prediction result;
+  result.reduction = reduction_for(p, section.q6, options.reduce);
+  MomentumBalance reduced = build_reduced(result.reduction, p, scene, H, section.laws);
+  SteadySolve s{scene, rheology, q6, p, result.reduction, !cs.height.has_value(), particle_volume, H,
+                std::move(section), std::move(reduced), {}, {}};
+  bagnold_guess(s.reduced, p, s.u, s.phi);
+
+  // Solve: at rest, or the steady flow by continuation and the mass balance.
+  if (everywhere_at_rest(p, s.section)) {
+    solve_at_rest(s);
+    result.outcome = Outcome::static_bed;
+  } else {
+    ContinuationOptions copt;
+    copt.method = cs.method;
+    copt.tolerance = cs.tolerance;
+    copt.regularisation = cs.regularisation;
+    copt.progress = options.progress;
+    const ContinuationResult cr = solve_flowing(s, copt);
+    result.stats = cr.stats;
+    result.regularisation = cr.epsilon;
+    result.regularisation_flow_rate_change = cr.flow_rate_change;
+    result.regularisation_limited_by = cr.regularisation_limited_by;
+  }
+
+  // Diagnose on the full grid, then write the field.
+  FullSection full = on_full_grid(s);
+  const CellDiagnostics diagnostics = cell_diagnostics(full, s.section.laws, result);
+  find_breakdown(full, cs.phi_floor, result);
+  const WallProfiles walls = walls_and_forces(full, p, result);
+  centre_line_and_flow_rate(full, diagnostics.is_static, result);
+  result.height = s.H;
+  write_field(s, full, diagnostics, walls, result);
   result.run_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  a["run_time_seconds"] = result.run_time_seconds;
+  result.field.attributes["run_time_seconds"] = result.run_time_seconds;
   return result;
 }
 

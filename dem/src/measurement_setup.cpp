@@ -30,7 +30,7 @@ CoarseGrainOptions coarse_grain_options(const io::Scene& scene, double q6_cutoff
   CoarseGrainOptions o;
   o.fields.insert(scene.measure.fields.begin(), scene.measure.fields.end());
   o.q6_rule = {q6_cutoff, scene.measure.q6_layer_height};
-  o.forward_shear_rate = scene.measure.shear_rate_scheme == "forward";
+  o.forward_shear_rate = scene.measure.shear_rate_scheme == io::ShearRateScheme::forward;
   o.diameter = scene.particles.diameter;
   return o;
 }

@@ -116,189 +116,229 @@ std::unique_ptr<ceres::LossFunction> make_loss(const FitOptions& o) {
   return nullptr;
 }
 
-// One Ceres problem over the given groups; shared parameters are one block for all of them.
-std::vector<StateFit> fit_together(const std::vector<const FitGroup*>& group_list, const FitOptions& options) {
-  auto group = [&](std::size_t g) -> const FitGroup& { return *group_list[g]; };
-  const std::size_t n_groups = group_list.size();
-  std::vector<std::vector<WeightedPoint>> mu_points(n_groups), phi_points(n_groups);
-  std::vector<std::array<double, kThetaSize>> theta(n_groups);
-  for (std::size_t g = 0; g < n_groups; ++g) {
-    check_group(group(g), options);
-    mu_points[g] = weighted_points(group(g), &FitBin::mu, &FitBin::mu_std, options.mu_std_floor, "mu");
-    phi_points[g] = weighted_points(group(g), &FitBin::phi, &FitBin::phi_std, options.phi_std_floor, "phi");
-    std::array<double, 3> m = friction_initial_guess(mu_points[g]);
-    std::array<double, 3> f = volume_fraction_initial_guess(phi_points[g]);
-    theta[g] = {m[0], m[1], m[2], f[0], f[1], f[2]};
-  }
-  // Block pointers: a shared θ_k of every group lives in group 0's slot, started at the mean.
-  std::vector<std::array<double*, kThetaSize>> block(n_groups);
-  std::array<bool, kThetaSize> shared{};
-  for (Parameter p : options.shared) shared[static_cast<std::size_t>(theta_index(p))] = true;
-  for (int k = 0; k < kThetaSize; ++k) {
-    const auto ku = static_cast<std::size_t>(k);
-    if (shared[ku]) {
-      double sum = 0.0;
-      for (std::size_t g = 0; g < n_groups; ++g) sum += theta[g][ku];
-      theta[0][ku] = sum / static_cast<double>(n_groups);
-    }
-    for (std::size_t g = 0; g < n_groups; ++g) block[g][ku] = shared[ku] ? &theta[0][ku] : &theta[g][ku];
+// One Ceres problem over the given groups; a shared θ_k is one parameter block for all of them.
+// The steps of a fit, in order: set up (points, initial guess, blocks, residuals, bounds), solve,
+// hold the parameters found on a bound fixed, the reduced chi-square of each law, the covariance,
+// and each state's summary.
+class JointFit {
+ public:
+  JointFit(const std::vector<const FitGroup*>& groups, const FitOptions& options)
+      : groups_(groups), options_(options), loss_(make_loss(options)), problem_(problem_options()) {
+    gather_points();
+    link_shared_parameters();
+    add_residual_blocks();
+    set_bounds();
   }
 
-  std::unique_ptr<ceres::LossFunction> loss = make_loss(options);
-  ceres::Problem::Options problem_options;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // one loss, owned here
-  ceres::Problem problem(problem_options);
-  // Residual blocks of kResidualsPerBlock bins (their Jets stay on the stack in Ceres' autodiff);
-  // with a robust loss every residual is its own block, as the loss acts on a block's squared norm.
-  std::vector<ceres::ResidualBlockId> mu_blocks, phi_blocks;
-  for (std::size_t g = 0; g < n_groups; ++g) {
-    const int n = static_cast<int>(mu_points[g].size());
-    for (int start = 0; start < n;) {
-      const int run = loss ? 1 : std::min(kResidualsPerBlock, n - start);
-      using Mu = ceres::AutoDiffCostFunction<FrictionResiduals, ceres::DYNAMIC, 1, 1, 1>;
-      using Phi = ceres::AutoDiffCostFunction<VolumeFractionResiduals, ceres::DYNAMIC, 1, 1, 1>;
-      mu_blocks.push_back(problem.AddResidualBlock(
-          new Mu(new FrictionResiduals{mu_points[g].data() + start, run}, run), loss.get(), block[g][kMuS],
-          block[g][kDelta], block[g][kI0]));
-      phi_blocks.push_back(problem.AddResidualBlock(
-          new Phi(new VolumeFractionResiduals{phi_points[g].data() + start, run}, run), loss.get(),
-          block[g][kPhiMax], block[g][kA], block[g][kB]));
-      start += run;
-    }
+  void solve() {
+    ceres::Solver::Options solver_options;
+    solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // JᵀJ is 3×3 to 12×12
+    solver_options.max_num_iterations = options_.max_iterations;
+    // Tight tolerances: noise-free data must be recovered to 1e-8 relative (rheology_fit_test).
+    solver_options.function_tolerance = 1e-15;
+    solver_options.gradient_tolerance = 1e-16;
+    solver_options.parameter_tolerance = 1e-14;
+    solver_options.logging_type = ceres::SILENT;
+    ceres::Solve(solver_options, &problem_, &summary_);
+    std::string names;
+    for (const FitGroup* g : groups_) names += (names.empty() ? "" : " + ") + g->name;
+    if (summary_.termination_type != ceres::CONVERGENCE)
+      throw Error(names + ": the fit did not converge (" + summary_.message + ")", ErrorKind::no_solution);
+    for (double* ptr : unique_blocks_)
+      if (!std::isfinite(*ptr)) throw Error(names + ": the fit produced a non-finite parameter", ErrorKind::no_solution);
   }
-  std::vector<double*> unique_blocks;
-  std::vector<int> unique_theta;  // θ index of each unique block
-  for (std::size_t g = 0; g < n_groups; ++g)
-    for (int k = 0; k < kThetaSize; ++k) {
-      double* ptr = block[g][static_cast<std::size_t>(k)];
-      if (std::find(unique_blocks.begin(), unique_blocks.end(), ptr) != unique_blocks.end()) continue;
-      unique_blocks.push_back(ptr);
-      unique_theta.push_back(k);
-      const Bounds bounds = theta_bounds(k);
-      problem.SetParameterLowerBound(ptr, 0, bounds.lower);
-      if (std::isfinite(bounds.upper)) problem.SetParameterUpperBound(ptr, 0, bounds.upper);
-    }
-
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // JᵀJ is 3×3 to 12×12
-  solver_options.max_num_iterations = options.max_iterations;
-  // Tight tolerances: noise-free data must be recovered to 1e-8 relative (rheology_fit_test).
-  solver_options.function_tolerance = 1e-15;
-  solver_options.gradient_tolerance = 1e-16;
-  solver_options.parameter_tolerance = 1e-14;
-  solver_options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
-  std::string names;
-  for (const FitGroup* g : group_list) names += (names.empty() ? "" : " + ") + g->name;
-  if (summary.termination_type != ceres::CONVERGENCE)
-    throw Error(names + ": the fit did not converge (" + summary.message + ")", ErrorKind::no_solution);
-  for (double* ptr : unique_blocks)
-    if (!std::isfinite(*ptr)) throw Error(names + ": the fit produced a non-finite parameter", ErrorKind::no_solution);
 
   // Parameters on a bound are held fixed for the covariance.
-  std::vector<const double*> free_blocks;
-  std::vector<bool> on_bound(unique_blocks.size());
-  int free_mu = 0, free_phi = 0;
-  for (std::size_t u = 0; u < unique_blocks.size(); ++u) {
-    const Bounds bounds = theta_bounds(unique_theta[u]);
-    const double v = *unique_blocks[u];
-    on_bound[u] = v <= bounds.lower * (1 + 1e-6) || v >= bounds.upper - 1e-6 * kBoundMargin;
-    if (on_bound[u]) {
-      problem.SetParameterBlockConstant(unique_blocks[u]);
-    } else {
-      free_blocks.push_back(unique_blocks[u]);
-      (is_friction_parameter(unique_theta[u]) ? free_mu : free_phi) += 1;
+  void hold_bound_parameters() {
+    on_bound_.assign(unique_blocks_.size(), false);
+    for (std::size_t u = 0; u < unique_blocks_.size(); ++u) {
+      const Bounds bounds = theta_bounds(unique_theta_[u]);
+      const double v = *unique_blocks_[u];
+      on_bound_[u] = v <= bounds.lower * (1 + 1e-6) || v >= bounds.upper - 1e-6 * kBoundMargin;
+      if (on_bound_[u]) {
+        problem_.SetParameterBlockConstant(unique_blocks_[u]);
+      } else {
+        free_blocks_.push_back(unique_blocks_[u]);
+        (is_friction_parameter(unique_theta_[u]) ? free_mu_ : free_phi_) += 1;
+      }
     }
   }
 
   // Reduced chi-square of each law over the problem: χ²_ν = Σ r² / (n − p_free) = 2 cost / ν
   // (with a robust loss, Σ ρ(r²) in place of Σ r²).
-  auto law_chi_square = [&](const std::vector<ceres::ResidualBlockId>& ids, int free, std::size_t n) {
-    ceres::Problem::EvaluateOptions evaluate;
-    evaluate.residual_blocks = ids;
-    double cost = 0.0;
-    problem.Evaluate(evaluate, &cost, nullptr, nullptr, nullptr);
-    const double dof = static_cast<double>(n) - free;
-    return dof > 0 ? 2.0 * cost / dof : kNaN;
-  };
-  std::size_t n_total = 0;
-  for (const FitGroup* g : group_list) n_total += g->bins.size();
-  const double chi2_mu = law_chi_square(mu_blocks, free_mu, n_total);
-  const double chi2_phi = law_chi_square(phi_blocks, free_phi, n_total);
+  void compute_chi_squares() {
+    std::size_t n_total = 0;
+    for (const FitGroup* g : groups_) n_total += g->bins.size();
+    chi2_mu_ = law_chi_square(mu_blocks_, free_mu_, n_total);
+    chi2_phi_ = law_chi_square(phi_blocks_, free_phi_, n_total);
+  }
 
-  ceres::Covariance::Options covariance_options;
-  // SuiteSparseQR of the whitened Jacobian: C = (JᵀJ)⁻¹ = R⁻¹R⁻ᵀ; a numerically rank-deficient J
-  // (a parameter the data do not determine) makes Compute fail rather than return garbage.
-  // (DENSE_SVD gives the same C; it made a 5000-bin fit 2.4 times slower.)
-  covariance_options.algorithm_type = ceres::SPARSE_QR;
-  ceres::Covariance covariance(covariance_options);
-  const std::size_t m = free_blocks.size();
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C(m, m);
-  const bool covariance_ok = m > 0 && covariance.Compute(free_blocks, &problem) &&
-                             covariance.GetCovarianceMatrix(free_blocks, C.data());
+  void compute_covariance() {
+    ceres::Covariance::Options covariance_options;
+    // SuiteSparseQR of the whitened Jacobian: C = (JᵀJ)⁻¹ = R⁻¹R⁻ᵀ; a numerically rank-deficient J
+    // (a parameter the data do not determine) makes Compute fail rather than return garbage.
+    // (DENSE_SVD gives the same C; it made a 5000-bin fit 2.4 times slower.)
+    covariance_options.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance covariance(covariance_options);
+    const std::size_t m = free_blocks_.size();
+    C_.resize(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+    covariance_ok_ = m > 0 && covariance.Compute(free_blocks_, &problem_) &&
+                     covariance.GetCovarianceMatrix(free_blocks_, C_.data());
+  }
 
-  std::vector<StateFit> fits(n_groups);
-  for (std::size_t g = 0; g < n_groups; ++g) {
-    StateFit& fit = fits[g];
-    const FitGroup& current = group(g);
-    const std::array<double*, kThetaSize>& t = block[g];
+  StateFit state_fit(std::size_t g) const {
+    StateFit fit;
+    const FitGroup& current = *groups_[g];
+    const std::array<double*, kThetaSize>& t = block_[g];
     fit.name = current.name;
     double q6_sum = 0.0;
     for (const FitBin& b : current.bins) q6_sum += b.q6;
     fit.parameters = {q6_sum / static_cast<double>(current.bins.size()),
                       *t[kMuS],    *t[kMuS] + *t[kDelta], *t[kI0], *t[kPhiMax], *t[kA], *t[kB]};
     fit.n_points = current.bins.size();
-    fit.iterations = static_cast<int>(summary.iterations.size());
-    fit.reduced_chi_square_mu = chi2_mu;
-    fit.reduced_chi_square_phi = chi2_phi;
-    for (Parameter p : options.shared) fit.shared.push_back(p);
+    fit.iterations = static_cast<int>(summary_.iterations.size());
+    fit.reduced_chi_square_mu = chi2_mu_;
+    fit.reduced_chi_square_phi = chi2_phi_;
+    for (Parameter p : options_.shared) fit.shared.push_back(p);
+    set_rms(g, fit);
+    set_covariance(g, fit);
+    return fit;
+  }
 
-    // RMS residuals: whitened (μ and φ together) and absolute per law.
+ private:
+  static ceres::Problem::Options problem_options() {
+    ceres::Problem::Options o;
+    o.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // one loss, owned here
+    return o;
+  }
+
+  // Each group's weighted points and the initial guess of its θ.
+  void gather_points() {
+    const std::size_t n = groups_.size();
+    mu_points_.resize(n), phi_points_.resize(n), theta_.resize(n);
+    for (std::size_t g = 0; g < n; ++g) {
+      check_group(*groups_[g], options_);
+      mu_points_[g] = weighted_points(*groups_[g], &FitBin::mu, &FitBin::mu_std, options_.mu_std_floor, "mu");
+      phi_points_[g] = weighted_points(*groups_[g], &FitBin::phi, &FitBin::phi_std, options_.phi_std_floor, "phi");
+      std::array<double, 3> m = friction_initial_guess(mu_points_[g]);
+      std::array<double, 3> f = volume_fraction_initial_guess(phi_points_[g]);
+      theta_[g] = {m[0], m[1], m[2], f[0], f[1], f[2]};
+    }
+  }
+
+  // Block pointers: a shared θ_k of every group lives in group 0's slot, started at the mean.
+  void link_shared_parameters() {
+    const std::size_t n = groups_.size();
+    block_.resize(n);
+    std::array<bool, kThetaSize> shared{};
+    for (Parameter p : options_.shared) shared[static_cast<std::size_t>(theta_index(p))] = true;
+    for (int k = 0; k < kThetaSize; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      if (shared[ku]) {
+        double sum = 0.0;
+        for (std::size_t g = 0; g < n; ++g) sum += theta_[g][ku];
+        theta_[0][ku] = sum / static_cast<double>(n);
+      }
+      for (std::size_t g = 0; g < n; ++g) block_[g][ku] = shared[ku] ? &theta_[0][ku] : &theta_[g][ku];
+    }
+  }
+
+  // Residual blocks of kResidualsPerBlock bins (their Jets stay on the stack in Ceres' autodiff);
+  // with a robust loss every residual is its own block, as the loss acts on a block's squared norm.
+  void add_residual_blocks() {
+    for (std::size_t g = 0; g < groups_.size(); ++g) {
+      const int n = static_cast<int>(mu_points_[g].size());
+      for (int start = 0; start < n;) {
+        const int run = loss_ ? 1 : std::min(kResidualsPerBlock, n - start);
+        using Mu = ceres::AutoDiffCostFunction<FrictionResiduals, ceres::DYNAMIC, 1, 1, 1>;
+        using Phi = ceres::AutoDiffCostFunction<VolumeFractionResiduals, ceres::DYNAMIC, 1, 1, 1>;
+        mu_blocks_.push_back(problem_.AddResidualBlock(
+            new Mu(new FrictionResiduals{mu_points_[g].data() + start, run}, run), loss_.get(), block_[g][kMuS],
+            block_[g][kDelta], block_[g][kI0]));
+        phi_blocks_.push_back(problem_.AddResidualBlock(
+            new Phi(new VolumeFractionResiduals{phi_points_[g].data() + start, run}, run), loss_.get(),
+            block_[g][kPhiMax], block_[g][kA], block_[g][kB]));
+        start += run;
+      }
+    }
+  }
+
+  // Each distinct parameter block once, with its bounds.
+  void set_bounds() {
+    for (std::size_t g = 0; g < groups_.size(); ++g)
+      for (int k = 0; k < kThetaSize; ++k) {
+        double* ptr = block_[g][static_cast<std::size_t>(k)];
+        if (std::find(unique_blocks_.begin(), unique_blocks_.end(), ptr) != unique_blocks_.end()) continue;
+        unique_blocks_.push_back(ptr);
+        unique_theta_.push_back(k);
+        const Bounds bounds = theta_bounds(k);
+        problem_.SetParameterLowerBound(ptr, 0, bounds.lower);
+        if (std::isfinite(bounds.upper)) problem_.SetParameterUpperBound(ptr, 0, bounds.upper);
+      }
+  }
+
+  double law_chi_square(const std::vector<ceres::ResidualBlockId>& ids, int free, std::size_t n) {
+    ceres::Problem::EvaluateOptions evaluate;
+    evaluate.residual_blocks = ids;
+    double cost = 0.0;
+    problem_.Evaluate(evaluate, &cost, nullptr, nullptr, nullptr);
+    const double dof = static_cast<double>(n) - free;
+    return dof > 0 ? 2.0 * cost / dof : kNaN;
+  }
+
+  // RMS residuals: whitened (μ and φ together) and absolute per law.
+  void set_rms(std::size_t g, StateFit& fit) const {
     double w2 = 0.0, mu2 = 0.0, phi2 = 0.0;
     const RheologyParameters& q = fit.parameters;
-    for (std::size_t i = 0; i < current.bins.size(); ++i) {
-      const double dmu = mu_points[g][i].value - friction_coefficient(mu_points[g][i].I, q.mu_s, q.mu_m, q.I0);
-      const double dphi = phi_points[g][i].value - volume_fraction(phi_points[g][i].I, q.phi_max, q.a, q.b);
+    const std::size_t bins = groups_[g]->bins.size();
+    for (std::size_t i = 0; i < bins; ++i) {
+      const double dmu = mu_points_[g][i].value - friction_coefficient(mu_points_[g][i].I, q.mu_s, q.mu_m, q.I0);
+      const double dphi = phi_points_[g][i].value - volume_fraction(phi_points_[g][i].I, q.phi_max, q.a, q.b);
       mu2 += dmu * dmu, phi2 += dphi * dphi;
-      w2 += std::pow(dmu / mu_points[g][i].sigma, 2) + std::pow(dphi / phi_points[g][i].sigma, 2);
+      w2 += std::pow(dmu / mu_points_[g][i].sigma, 2) + std::pow(dphi / phi_points_[g][i].sigma, 2);
     }
-    const double n = static_cast<double>(current.bins.size());
+    const double n = static_cast<double>(bins);
     fit.rms = std::sqrt(w2 / (2 * n)), fit.rms_mu = std::sqrt(mu2 / n), fit.rms_phi = std::sqrt(phi2 / n);
+  }
 
-    // Covariance of θ for this group (zero where a parameter is fixed on its bound), then of p.
+  // Covariance of θ for this group (zero where a parameter is fixed on its bound), then of p.
+  void set_covariance(std::size_t g, StateFit& fit) const {
+    const std::array<double*, kThetaSize>& t = block_[g];
     std::array<int, kThetaSize> index;  // into C, −1 if on the bound
     for (int k = 0; k < kThetaSize; ++k) {
-      const auto u = static_cast<std::size_t>(std::find(unique_blocks.begin(), unique_blocks.end(), t[static_cast<std::size_t>(k)]) - unique_blocks.begin());
-      auto f = std::find(free_blocks.begin(), free_blocks.end(), t[static_cast<std::size_t>(k)]);
-      index[static_cast<std::size_t>(k)] = f == free_blocks.end() ? -1 : static_cast<int>(f - free_blocks.begin());
-      if (on_bound[u]) fit.at_bound.push_back(bound_parameter(k));
+      double* ptr = t[static_cast<std::size_t>(k)];
+      const auto u = static_cast<std::size_t>(std::find(unique_blocks_.begin(), unique_blocks_.end(), ptr) -
+                                              unique_blocks_.begin());
+      auto f = std::find(free_blocks_.begin(), free_blocks_.end(), ptr);
+      index[static_cast<std::size_t>(k)] = f == free_blocks_.end() ? -1 : static_cast<int>(f - free_blocks_.begin());
+      if (on_bound_[u]) fit.at_bound.push_back(bound_parameter(k));
     }
-    fit.covariance_available = covariance_ok;
+    fit.covariance_available = covariance_ok_;
     fit.covariance.setConstant(kNaN);
     fit.correlation.setConstant(kNaN);
     fit.standard_error.fill(kNaN);
-    if (!covariance_ok) {
-      fit.covariance_note = m == 0 ? "every parameter is on a bound"
-                                   : "ceres::Covariance failed: the Jacobian is rank deficient (a parameter is not "
-                                     "determined by the data)";
-      continue;
+    if (!covariance_ok_) {
+      fit.covariance_note = free_blocks_.empty()
+                                ? "every parameter is on a bound"
+                                : "ceres::Covariance failed: the Jacobian is rank deficient (a parameter is not "
+                                  "determined by the data)";
+      return;
     }
     Eigen::Matrix<double, 6, 6> C_theta = Eigen::Matrix<double, 6, 6>::Zero();
     for (int i = 0; i < kThetaSize; ++i)
       for (int j = 0; j < kThetaSize; ++j)
         if (index[static_cast<std::size_t>(i)] >= 0 && index[static_cast<std::size_t>(j)] >= 0)
-          C_theta(i, j) = C(index[static_cast<std::size_t>(i)], index[static_cast<std::size_t>(j)]);
+          C_theta(i, j) = C_(index[static_cast<std::size_t>(i)], index[static_cast<std::size_t>(j)]);
     // p = T θ: μm = μs + Δ, the others unchanged.
     Eigen::Matrix<double, 6, 6> T = Eigen::Matrix<double, 6, 6>::Identity();
     T(theta_index(Parameter::mu_m), kMuS) = 1.0;
     Eigen::Matrix<double, 6, 6> C_p = T * C_theta * T.transpose();
-    if (options.covariance == CovarianceScaling::reduced_chi_square) {
+    if (options_.covariance == CovarianceScaling::reduced_chi_square) {
       // C ← χ²_ν C per law (block diagonal: μ parameters do not couple to φ parameters).
       for (int i = 0; i < 6; ++i)
         for (int j = 0; j < 6; ++j)
-          C_p(i, j) *= std::sqrt((is_friction_parameter(i) ? chi2_mu : chi2_phi) *
-                                 (is_friction_parameter(j) ? chi2_mu : chi2_phi));
+          C_p(i, j) *= std::sqrt((is_friction_parameter(i) ? chi2_mu_ : chi2_phi_) *
+                                 (is_friction_parameter(j) ? chi2_mu_ : chi2_phi_));
     }
     std::array<bool, 6> unknown{};
     for (Parameter p : fit.at_bound) unknown[static_cast<std::size_t>(p)] = true;
@@ -312,6 +352,34 @@ std::vector<StateFit> fit_together(const std::vector<const FitGroup*>& group_lis
       }
     }
   }
+
+  const std::vector<const FitGroup*>& groups_;
+  const FitOptions& options_;
+  std::unique_ptr<ceres::LossFunction> loss_;
+  ceres::Problem problem_;
+  ceres::Solver::Summary summary_;
+  std::vector<std::vector<WeightedPoint>> mu_points_, phi_points_;
+  std::vector<std::array<double, kThetaSize>> theta_;
+  std::vector<std::array<double*, kThetaSize>> block_;
+  std::vector<ceres::ResidualBlockId> mu_blocks_, phi_blocks_;
+  std::vector<double*> unique_blocks_;
+  std::vector<int> unique_theta_;  // θ index of each unique block
+  std::vector<bool> on_bound_;
+  std::vector<const double*> free_blocks_;
+  int free_mu_ = 0, free_phi_ = 0;
+  double chi2_mu_ = kNaN, chi2_phi_ = kNaN;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C_;
+  bool covariance_ok_ = false;
+};
+
+std::vector<StateFit> fit_together(const std::vector<const FitGroup*>& groups, const FitOptions& options) {
+  JointFit fit(groups, options);
+  fit.solve();
+  fit.hold_bound_parameters();
+  fit.compute_chi_squares();
+  fit.compute_covariance();
+  std::vector<StateFit> fits;
+  for (std::size_t g = 0; g < groups.size(); ++g) fits.push_back(fit.state_fit(g));
   return fits;
 }
 

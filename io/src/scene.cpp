@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "granflow/io/error.hpp"
@@ -17,6 +18,47 @@ namespace granflow::io {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The file spellings of each closed choice (scene.hpp), in the order the messages list them.
+template <class Choice>
+struct Spelling {
+  Choice value;
+  const char* name;
+};
+constexpr Spelling<ShearRateScheme> kShearRateSchemes[] = {{ShearRateScheme::central, "central"},
+                                                           {ShearRateScheme::forward, "forward"}};
+constexpr Spelling<SolverMethod> kSolverMethods[] = {
+    {SolverMethod::automatic, "auto"}, {SolverMethod::kinsol, "kinsol"}, {SolverMethod::cvode, "cvode"}};
+constexpr Spelling<WallCondition> kWallConditions[] = {{WallCondition::coulomb, "coulomb"},
+                                                       {WallCondition::no_slip, "no_slip"},
+                                                       {WallCondition::frictionless, "frictionless"}};
+constexpr Spelling<BreakdownPolicy> kBreakdownPolicies[] = {{BreakdownPolicy::fail, "fail"},
+                                                            {BreakdownPolicy::extend, "extend"}};
+
+template <class Choice>
+std::span<const Spelling<Choice>> spellings();
+template <>
+std::span<const Spelling<ShearRateScheme>> spellings() { return kShearRateSchemes; }
+template <>
+std::span<const Spelling<SolverMethod>> spellings() { return kSolverMethods; }
+template <>
+std::span<const Spelling<WallCondition>> spellings() { return kWallConditions; }
+template <>
+std::span<const Spelling<BreakdownPolicy>> spellings() { return kBreakdownPolicies; }
+
+template <class Choice>
+const char* spelling_of(Choice value) {
+  for (const auto& [v, name] : spellings<Choice>())
+    if (v == value) return name;
+  return "?";
+}
+
+template <class Choice>
+std::string spelling_list() {
+  std::string out;
+  for (const auto& [v, name] : spellings<Choice>()) out += (out.empty() ? "" : ", ") + std::string(name);
+  return out;
+}
 
 // An interval of allowed values, open or closed at each end.
 struct Range {
@@ -86,18 +128,18 @@ void for_each_key(Scene& s, Visitor&& v) {
   v.string_list("measure", "fields", m.fields, profile_field_names());
   v.number("measure", "q6_cutoff", m.q6_cutoff, kNonNegative);
   v.number("measure", "q6_layer_height", m.q6_layer_height, kPositive);
-  v.choice("measure", "shear_rate_scheme", m.shear_rate_scheme, {"central", "forward"});
+  v.choice("measure", "shear_rate_scheme", m.shear_rate_scheme);
   auto& n = s.continuum;
   v.integer("continuum", "ny", n.ny, Range{2.0, 1e5, false, false});
   v.integer("continuum", "nz", n.nz, Range{1.0, 1e5, false, false});
-  v.choice("continuum", "method", n.method, {"auto", "kinsol", "cvode"});
+  v.choice("continuum", "method", n.method);
   v.number("continuum", "tolerance", n.tolerance, Range{0.0, 1.0, true, true});
   v.optional_number("continuum", "height", n.height, kPositive);
-  v.choice("continuum", "wall_condition", n.wall_condition, {"coulomb", "no_slip", "frictionless"});
+  v.choice("continuum", "wall_condition", n.wall_condition);
   v.number("continuum", "stretching", n.stretching, kUnit);
   v.number("continuum", "regularisation", n.regularisation, kNonNegative);
   v.number("continuum", "phi_floor", n.phi_floor, kUnit);
-  v.choice("continuum", "breakdown", n.breakdown, {"fail", "extend"});
+  v.choice("continuum", "breakdown", n.breakdown);
 }
 
 // Reads each key from a parsed TOML table, checking type and range.
@@ -136,19 +178,19 @@ class TomlReader {
     out = i->get();
   }
 
-  void choice(const char* table, const char* key, std::string& out,
-              std::initializer_list<const char*> allowed) {
+  template <class Choice>
+  void choice(const char* table, const char* key, Choice& out) {
     const toml::node* node = find(table, key);
     if (!node) return;
     auto s = node->as_string();
     if (!s) fail(table, key, std::string("must be a string, got ") + type_name(*node));
-    for (const char* a : allowed) {
-      if (s->get() == a) {
-        out = s->get();
+    for (const auto& [value, name] : spellings<Choice>()) {
+      if (s->get() == name) {
+        out = value;
         return;
       }
     }
-    fail(table, key, "= \"" + s->get() + "\" is not one of " + join(allowed));
+    fail(table, key, "= \"" + s->get() + "\" is not one of " + spelling_list<Choice>());
   }
 
   void string_list(const char* table, const char* key, std::vector<std::string>& out,
@@ -239,8 +281,9 @@ struct ValueCollector {
     if (v) add(t, k, *v);
   }
   void integer(const char* t, const char* k, std::int64_t& v, Range) { add(t, k, v); }
-  void choice(const char* t, const char* k, std::string& v, std::initializer_list<const char*>) {
-    add(t, k, v);
+  template <class Choice>
+  void choice(const char* t, const char* k, Choice& v) {
+    add(t, k, std::string(name_of(v)));
   }
   void string_list(const char* t, const char* k, std::vector<std::string>& v,
                    const std::vector<std::string>&) {
@@ -252,6 +295,22 @@ struct ValueCollector {
 };
 
 }  // namespace
+
+const char* name_of(ShearRateScheme value) { return spelling_of(value); }
+const char* name_of(SolverMethod value) { return spelling_of(value); }
+const char* name_of(WallCondition value) { return spelling_of(value); }
+const char* name_of(BreakdownPolicy value) { return spelling_of(value); }
+
+template <class Choice>
+Choice choice_named(const std::string& name) {
+  for (const auto& [value, spelling] : spellings<Choice>())
+    if (name == spelling) return value;
+  throw Error("'" + name + "' is not one of " + spelling_list<Choice>());
+}
+template ShearRateScheme choice_named<ShearRateScheme>(const std::string&);
+template SolverMethod choice_named<SolverMethod>(const std::string&);
+template WallCondition choice_named<WallCondition>(const std::string&);
+template BreakdownPolicy choice_named<BreakdownPolicy>(const std::string&);
 
 double inclination_rad(const ChannelSpec& channel) {
   return channel.inclination_deg * 3.14159265358979323846 / 180.0;

@@ -20,7 +20,7 @@ ProfileError bagnold_error(int ny, double beta_deg = 28.0, double H = 40.0) {
   io::Scene scene = testing::channel_scene(H, beta_deg, "frictionless", 0.0, ny, 4, 1e-10);
   Prediction p = predict(scene, r, uniform_q6(r.disordered.q6));
   EXPECT_EQ(p.outcome, Outcome::flowing);
-  EXPECT_EQ(p.reduction, "1d");
+  EXPECT_EQ(p.reduction, Reduction::one_d);
   const double beta = beta_deg * std::numbers::pi / 180.0;
   const fitting::RheologyParameters& d = r.disordered;
   const double I_beta = fitting::inertial_number_for_friction(std::tan(beta), d);

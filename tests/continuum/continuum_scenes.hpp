@@ -20,7 +20,7 @@ inline io::Scene channel_scene(double height, double beta_deg, const std::string
   s.channel.inclination_deg = beta_deg;
   s.channel.wall_friction = mu_w;
   s.continuum.height = height;
-  s.continuum.wall_condition = walls;
+  s.continuum.wall_condition = io::choice_named<io::WallCondition>(walls);
   s.continuum.ny = ny;
   s.continuum.nz = nz;
   s.continuum.tolerance = tolerance;

@@ -73,7 +73,7 @@ TEST(EdgeCases, WallFrictionZeroAndTwo) {
   Prediction free_walls, jammed;
   EXPECT_EQ(outcome_of(testing::channel_scene(40.0, 28.0, "coulomb", 0.0, 40, 10), uniform_q6(r.disordered.q6), &free_walls),
             "flowing");
-  EXPECT_EQ(free_walls.reduction, "1d");  // μw = 0: nothing depends on z
+  EXPECT_EQ(free_walls.reduction, Reduction::one_d);  // μw = 0: nothing depends on z
   std::string o = outcome_of(testing::channel_scene(40.0, 28.0, "coulomb", 2.0, 40, 10), uniform_q6(r.disordered.q6), &jammed);
   EXPECT_TRUE(o == "flowing" || o == "static_bed") << o;
   if (o == "flowing") {
@@ -104,7 +104,7 @@ TEST(EdgeCases, Q6FieldWithAJump) {
   Prediction p;
   std::string o = outcome_of(testing::channel_scene(40.0, 28.0, "coulomb", 0.1, 40, 20), jump, &p);
   EXPECT_TRUE(o == "flowing" || o == "local_model_breakdown") << o;
-  EXPECT_EQ(p.reduction, "half_width");  // the jump is mirror symmetric
+  EXPECT_EQ(p.reduction, Reduction::half_width);  // the jump is mirror symmetric
   std::printf("q6 jump: %s, Q = %.3f, bed %.2f\n", o.c_str(), p.flow_rate, p.fixed_bed_height);
   // the ordered parameters everywhere at β = 28°: μm = 0.56 is barely above tan β = 0.53
   std::string ordered = outcome_of(testing::channel_scene(40.0, 28.0, "coulomb", 0.1, 40, 10), uniform_q6(0.94));

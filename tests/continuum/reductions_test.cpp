@@ -20,8 +20,8 @@ TEST(Reductions, FrictionlessWallsIn2DGiveThe1DSolution) {
   PredictionOptions full;
   full.reduce = false;
   Prediction two = predict(scene, r, uniform_q6(0.5), full);
-  EXPECT_EQ(one.reduction, "1d");
-  EXPECT_EQ(two.reduction, "full_width");
+  EXPECT_EQ(one.reduction, Reduction::one_d);
+  EXPECT_EQ(two.reduction, Reduction::full_width);
   EXPECT_LT(max_relative_difference(two.field.map("vx"), one.field.map("vx")), 1e-8);
   EXPECT_LT(max_relative_difference(two.field.map("phi"), one.field.map("phi")), 1e-8);
 }
@@ -36,7 +36,7 @@ TEST(Reductions, HalfWidthEqualsFullWidth) {
   PredictionOptions full;
   full.reduce = false;
   Prediction whole = predict(scene, r, uniform_q6(r.disordered.q6), full);
-  EXPECT_EQ(half.reduction, "half_width");
+  EXPECT_EQ(half.reduction, Reduction::half_width);
   EXPECT_LT(max_relative_difference(half.field.map("vx"), whole.field.map("vx")), 1e-7);
   EXPECT_NEAR(half.flow_rate, whole.flow_rate, 1e-7 * whole.flow_rate);
   EXPECT_NEAR(half.fixed_bed_height, whole.fixed_bed_height, 1e-12);
@@ -50,9 +50,9 @@ TEST(Reductions, KinsolAndCvodeReachTheSameSteadyState) {
   for (const char* walls : {"coulomb", "no_slip"}) {
     io::Scene scene = testing::channel_scene(15.0, 28.0, walls, 0.2, 20, 8, 1e-8);
     scene.continuum.regularisation = 1e-6;
-    scene.continuum.method = "kinsol";
+    scene.continuum.method = io::SolverMethod::kinsol;
     Prediction newton = predict(scene, r, uniform_q6(r.disordered.q6));
-    scene.continuum.method = "cvode";
+    scene.continuum.method = io::SolverMethod::cvode;
     Prediction transient = predict(scene, r, uniform_q6(r.disordered.q6));
     EXPECT_EQ(newton.stats.method, "kinsol");
     EXPECT_EQ(transient.stats.method, "cvode");

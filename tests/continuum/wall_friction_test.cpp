@@ -11,7 +11,7 @@ namespace {
 
 Prediction paper_section(double mu_w, int ny = 40, int nz = 10, const std::string& method = "auto") {
   io::Scene scene = testing::channel_scene(40.0, 28.0, "coulomb", mu_w, ny, nz, 1e-9);
-  scene.continuum.method = method;
+  scene.continuum.method = io::choice_named<io::SolverMethod>(method);
   fitting::Rheology r = testing::table_one();
   return predict(scene, r, uniform_q6(r.disordered.q6));
 }

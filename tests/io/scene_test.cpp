@@ -37,7 +37,7 @@ TEST(Scene, DefaultsAreThePapersBaseCase) {
   EXPECT_EQ(s.run.dt, 1e-4);
   EXPECT_EQ(s.run.sets, 4);
   EXPECT_FALSE(s.continuum.height.has_value());
-  EXPECT_EQ(s.continuum.method, "auto");
+  EXPECT_EQ(s.continuum.method, SolverMethod::automatic);
 }
 
 TEST(Scene, FullFileIsRead) {
@@ -98,12 +98,12 @@ stretching = 0.5
   EXPECT_EQ(s.measure.bin_dy, 0.5);
   EXPECT_EQ(s.measure.fields, (std::vector<std::string>{"vx", "phi", "q6"}));
   EXPECT_EQ(s.measure.q6_cutoff, 1.4);
-  EXPECT_EQ(s.measure.shear_rate_scheme, "forward");
+  EXPECT_EQ(s.measure.shear_rate_scheme, ShearRateScheme::forward);
   EXPECT_EQ(s.continuum.ny, 40);
-  EXPECT_EQ(s.continuum.method, "kinsol");
+  EXPECT_EQ(s.continuum.method, SolverMethod::kinsol);
   ASSERT_TRUE(s.continuum.height.has_value());
   EXPECT_EQ(*s.continuum.height, 30.5);
-  EXPECT_EQ(s.continuum.wall_condition, "no_slip");
+  EXPECT_EQ(s.continuum.wall_condition, WallCondition::no_slip);
 }
 
 TEST(Scene, UnknownKeyIsNamed) {

@@ -18,11 +18,12 @@
 #include "granflow/continuum/kinsol_steady_solver.hpp"
 #include "granflow/continuum/momentum_balance.hpp"
 #include "granflow/continuum/solver_stats.hpp"
+#include "granflow/io/scene.hpp"
 
 namespace granflow::continuum {
 
 struct ContinuationOptions {
-  std::string method = "auto";    // "kinsol", "cvode" or "auto" (KINSOL, CVODE when Newton fails)
+  io::SolverMethod method = io::SolverMethod::automatic;  // automatic: KINSOL, CVODE when Newton fails
   double tolerance = 1e-6;        // scaled residual of each solve; φ change; flow-rate change
   double epsilon_start = 1e-2;    // first ε, in units of √(g/d)
   double regularisation = 0.0;    // final ε; 0 = drive down until the flow rate settles

@@ -1,6 +1,6 @@
 #pragma once
 // The library entry point of the continuum model: a scene, a rheology and a q6 map in, the
-// predicted cross-section field out (DESIGN.md "Field HDF5"), with its outcome stated.
+// predicted cross-section field out (docs/formats.md "Field"), with its outcome stated.
 //
 // What is solved is only what the scene needs: a z-independent scene (frictionless walls, or
 // Coulomb walls with μw = 0, and q6 constant across the width) is solved in 1D; a mirror-symmetric
@@ -31,6 +31,10 @@ namespace granflow::continuum {
 enum class Outcome { flowing, static_bed, local_model_breakdown };
 const char* outcome_name(Outcome outcome);
 
+// The problem actually solved: one column, half the width (mirror symmetry), or the full width.
+enum class Reduction { one_d, half_width, full_width };
+const char* name_of(Reduction reduction);  // "1d", "half_width", "full_width" (the field file's note)
+
 struct PredictionOptions {
   bool reduce = true;  // solve in 1D or on half the width when the scene allows
   std::function<void(const std::string&)> progress;
@@ -50,7 +54,7 @@ struct Prediction {
   io::Field field;
   Outcome outcome = Outcome::flowing;
   BreakdownReport breakdown;
-  std::string reduction;  // "1d", "half_width" or "full_width"
+  Reduction reduction = Reduction::full_width;
   double height = 0.0;
   double flow_rate = 0.0;              // ∫∫ φ u dy dz over the full section (solid volume flux / Lx⁰)
   double surface_centre_velocity = 0.0;

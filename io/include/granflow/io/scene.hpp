@@ -1,6 +1,6 @@
 #pragma once
 // A scene: the channel, its particles, the DEM run, the measurements and the continuum solve.
-// Read from TOML (DESIGN.md "Interfaces"); every key has a default from the reference paper's
+// Read from TOML (docs/formats.md "Scene"); every key has a default from the reference paper's
 // base case, every value a physical range. Units: d = 1, m(d = 1) = 1, g = 1.
 #include <cstdint>
 #include <optional>
@@ -9,6 +9,21 @@
 #include <vector>
 
 namespace granflow::io {
+
+// The closed choices of a scene file. Each has one table of its file spellings (scene.cpp), which
+// both the parser and name_of read.
+enum class ShearRateScheme { central, forward };           // "central", "forward" (the paper's)
+enum class SolverMethod { automatic, kinsol, cvode };      // "auto", "kinsol", "cvode"
+enum class WallCondition { coulomb, no_slip, frictionless };  // "coulomb", "no_slip", "frictionless"
+enum class BreakdownPolicy { fail, extend };               // "fail", "extend"
+
+const char* name_of(ShearRateScheme value);
+const char* name_of(SolverMethod value);
+const char* name_of(WallCondition value);
+const char* name_of(BreakdownPolicy value);
+// The choice spelled `name` in a scene file; throws granflow::Error listing the spellings.
+template <class Choice>
+Choice choice_named(const std::string& name);
 
 struct ChannelSpec {
   double length = 20.0;           // Lx, periodic
@@ -47,20 +62,20 @@ struct MeasureSpec {
   std::vector<std::string> fields;       // empty = every field of the profile format
   double q6_cutoff = 0.0;                // in-layer neighbour distance; 0 = first minimum of g(r)
   double q6_layer_height = 0.1;          // in-layer neighbours have |Δy| below this
-  std::string shear_rate_scheme = "central";  // "central" or "forward" (the paper's)
+  ShearRateScheme shear_rate_scheme = ShearRateScheme::central;
 };
 
 struct ContinuumSpec {
   std::int64_t ny = 64;
   std::int64_t nz = 32;
-  std::string method = "auto";           // "auto", "kinsol" or "cvode"
+  SolverMethod method = SolverMethod::automatic;
   double tolerance = 1e-6;
   std::optional<double> height;          // fixes H; otherwise H follows from the particle count
-  std::string wall_condition = "coulomb";  // "coulomb", "no_slip" or "frictionless"
+  WallCondition wall_condition = WallCondition::coulomb;
   double stretching = 0.0;               // grid stretching towards base and walls, in [0, 1)
   double regularisation = 0.0;           // final yield regularisation ε; 0 = driven down until Q settles
   double phi_floor = 0.3;                // the dense local law ends where φ(I) would fall below this
-  std::string breakdown = "fail";        // "fail" (report it) or "extend" (the well-posed extension)
+  BreakdownPolicy breakdown = BreakdownPolicy::fail;  // report a breakdown, or accept the well-posed extension
 };
 
 struct Scene {
