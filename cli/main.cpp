@@ -1,5 +1,5 @@
 // granflow: DEM of dense granular channel flow -> fitted q6-weighted mu(I), phi(I) rheology ->
-// continuum prediction of the cross-section flow. See README.md and DESIGN.md.
+// continuum prediction of the cross-section flow. See README.md and docs/cli.md.
 #include <iostream>
 
 #include "commands.hpp"

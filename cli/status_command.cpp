@@ -2,7 +2,7 @@
 // simulated time and the time since the tilt, the sets done, the wait left for the steady state,
 // the mass-averaged vx now and one steady-state window earlier, and the drifts the steady-state
 // test compares with its threshold (dem/profile_run.hpp: read_run_status). For runs in the
-// background over several sessions; nothing is changed.
+// background over several days; nothing is changed.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

@@ -395,7 +395,7 @@ void centre_line_and_flow_rate(const FullSection& full, const std::vector<bool>&
   }
 }
 
-// The field file (docs/formats.md "Field"): maps, wall profiles, attributes and notes.
+// The field file (docs/formats.md "Field (HDF5)"): maps, wall profiles, attributes and notes.
 void write_field(const SteadySolve& s, const FullSection& full, const CellDiagnostics& d, const WallProfiles& w,
                  Prediction& result) {
   const auto& g = full.problem.grid();

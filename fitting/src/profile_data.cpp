@@ -75,7 +75,7 @@ FitData profile_bins(const io::Profiles& profiles, const std::string& source, Fr
         if (spread < 0.0) throw Error(bin.origin + ": /std/" + f.name + " = " + std::to_string(spread) + " is negative");
       }
       if (continuum) bin.I = continuum->I(r, c), bin.mu = continuum->mu(r, c), bin.mu_std = continuum->mu_std(r, c);
-      bin.height = profiles.y[r];  // the base is y = 0 (DESIGN.md "Bumpy base")
+      bin.height = profiles.y[r];  // the base is y = 0 (docs/physics.md "Walls and base")
       bin.depth = H - profiles.y[r];
       bins.push_back(std::move(bin));
     }

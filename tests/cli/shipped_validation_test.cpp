@@ -1,4 +1,4 @@
-// The validation thresholds on the shipped paper-scale DEM profiles, each predicted with
+// The validation thresholds on the shipped paper-scale DEM profiles, each predicted with
 // its own scene and q6 map and the shipped continuum-measure fit (data/rheology/fitted_continuum.json,
 // made by `make rheology` from the shipped training profiles): relative L2 error of vx over the
 // cross-section at most 10 % for the disordered case (μpw = 1e-4) and 20 % for μpw = 0.15, and the

@@ -1,4 +1,4 @@
-// No walls (frictionless), uniform q6: the Bagnold profile of DESIGN.md,
+// No walls (frictionless), uniform q6: the Bagnold profile of docs/physics.md,
 //   u(y) = (2/3)(Iβ/d)√(φ g cos β)[H^{3/2} − (H − y)^{3/2}],  Iβ = I0 (tan β − μs)/(μm − tan β),
 // with φ = φ(Iβ) uniform (the stress ratio is tan β at every depth, so I is uniform too).
 #include <gtest/gtest.h>
@@ -38,7 +38,7 @@ ProfileError bagnold_error(int ny, double beta_deg = 28.0, double H = 40.0) {
 }
 
 TEST(BagnoldProfile, MatchesTheAnalyticProfileAtNy64) {
-  // Issue #6: relative max error below 1e-3 at ny = 64.
+  // Required: relative max error below 1e-3 at ny = 64.
   EXPECT_LT(bagnold_error(64).max_relative, 1e-3);
 }
 

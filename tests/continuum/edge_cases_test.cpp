@@ -1,4 +1,4 @@
-// Numerical stability at the edges (DESIGN.md "Quality bar"): each scene ends in a finite field
+// Numerical stability at the edges (docs/numerics.md "Stability at the edges"): each scene ends in a finite field
 // with its outcome, or in the explicit no-steady-state error; never NaN, never a silent answer.
 #include <gtest/gtest.h>
 

@@ -56,7 +56,7 @@ TEST_P(PairCollision, RestitutionAndCollisionTimeMatchTheLinearSpringDashpot) {
   auto overlap = [&](const Simulation&) { return 1.0 - std::fabs(p.x[1] - p.x[0]); };
   auto approach = [&](const Simulation&) { return p.vx[0] - p.vx[1]; };
   const Measured m = collide(sim, overlap, approach);
-  // The bound is 1 %; the scheme's error is −0.5 % at e = 0.5 and −0.1 % at e = 0.88
+  // The required bound is 1 %; the scheme's error is −0.5 % at e = 0.5 and −0.1 % at e = 0.88
   // (contact_law.hpp), the time's O((ω0 dt)²) ≈ 0.4 %.
   EXPECT_NEAR(m.restitution, e, 0.01 * e);
   EXPECT_NEAR(m.contact_time, collision_time(e, 2e5, 0.5), 0.02 * collision_time(e, 2e5, 0.5));
@@ -99,7 +99,7 @@ TEST(BaseCollision, AFixedBaseSphereActsAsInfiniteMass) {
 }
 
 TEST(ContactLaw, DampingReproducesThePapersGammaN) {
-  // DESIGN.md: γn = 50 gives e ≈ 0.88 for m_eff = 1/2; the exact inverse gives γn = 51.4.
+  // docs/physics.md: γn = 50 gives e ≈ 0.88 for m_eff = 1/2; the exact inverse gives γn = 51.4.
   EXPECT_NEAR(gamma_n_for_restitution(0.88, 2e5, 0.5), 51.4, 0.1);
   // e = 1: no damping.
   EXPECT_EQ(restitution_damping_factor(1.0), 0.0);

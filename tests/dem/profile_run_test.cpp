@@ -76,8 +76,8 @@ std::size_t top_row(const io::Profiles& p) {
 }
 
 TEST(ProfileRun, StaticBedCarriesItsWeight) {
-  // β = 0, frictionless walls: the width-averaged −σyy(y) = ρp g ∫_y^H φ dy′ (3 % in the bulk, as
-  // the issue asks). Single 1-d columns need not carry their own weight (arching between columns),
+  // β = 0, frictionless walls: the width-averaged −σyy(y) = ρp g ∫_y^H φ dy′ (3 % in the bulk, the
+  // required accuracy). Single 1-d columns need not carry their own weight (arching between columns),
   // only the whole width must, since frictionless walls carry none.
   io::Scene scene = small_scene(0.0, 400, 2.0, 2);
   scene.run.steady_window = 5.0;
@@ -130,7 +130,7 @@ TEST(ProfileRun, TiltedBedCarriesItsDownslopeWeightOnBaseAndWalls) {
 TEST(ProfileRun, FlowingLayerBalancesGravityWithShearStress) {
   // Frictionless walls: the x momentum balance ∂σxy/∂y + ρp φ g sin β = 0 with σxy(H) = 0 gives
   // σxy(y) = ρp g sin β ∫_y^H φ dy′ in the bulk of a steady flow, σ tension-positive (the paper's
-  // momentum-balance check; the issue allows 10 %). DESIGN.md writes −σxy: with its own
+  // momentum-balance check, to 10 %; docs/physics.md "Fields" states the sign convention: with
   // tension-positive σ (checked by −σyy = weight above) the sign is +.
   io::Scene scene = small_scene(22.0, 400, 5.0, 2);
   scene.run.settle_time = 20.0;

@@ -1,5 +1,5 @@
 // The paper's reference scene (Lx 20, Lz 10, β 28°, μpw 1e-4, N = 3000): built from the seed,
-// settled, tilted — it must accelerate (DESIGN.md: LAMMPS was still accelerating 200 time units
+// settled, tilted — it must accelerate (docs/physics.md: LAMMPS was still accelerating 200 time units
 // after the tilt) and stay inside its walls. Slow: about a minute.
 #include <gtest/gtest.h>
 

@@ -38,7 +38,7 @@ TEST(SphereBinVolume, SymmetricCutsAreExactFractions) {
   EXPECT_EQ(sphere_bin_volume(R, 0.0, 0.0, 0.6, 1, -1, 1), 0.0);
 }
 
-// The issue asks for 1e-4 of a sphere's volume; the quadrature does much better, 1e-9 is the
+// The requirement is 1e-4 of a sphere's volume; the quadrature does much better, 1e-9 is the
 // level the midpoint reference (h² error with n = 2e5) can certify.
 TEST(SphereBinVolume, MatchesAnIndependentQuadratureAnywhere) {
   std::mt19937_64 rng(7);

@@ -8,7 +8,7 @@
 
 namespace granflow::fitting::testing {
 
-// The paper's Table I (DESIGN.md), the truth of the synthetic tests.
+// The paper's Table I (data/rheology/mandal_khakhar_table1.json), the truth of the synthetic tests.
 inline RheologyParameters table1_disordered() { return {0.08, 0.38, 0.73, 0.38, 0.59, 0.18, 1.18}; }
 inline RheologyParameters table1_ordered() { return {0.94, 0.33, 0.56, 0.38, 0.67, 0.08, 1.18}; }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The structured finite-volume grid of the channel cross-section (DESIGN.md "Continuum").
+// The structured finite-volume grid of the channel cross-section (docs/numerics.md "Finite volumes on the cross-section grid").
 // y ∈ [0, H] from the base (no slip) to the free surface, z across the width. Cells are indexed
 // c = j·nz + k (j along y, k along z). Optional stretching clusters cells towards the base and the
 // sidewalls with smooth polynomial maps, which keep the scheme second order:

@@ -1,5 +1,5 @@
 #pragma once
-// The discretised downslope momentum balance on the cross-section (DESIGN.md "Continuum"):
+// The discretised downslope momentum balance on the cross-section (docs/physics.md "The continuum model", docs/numerics.md "Finite volumes on the cross-section grid"):
 //
 //   ρp φ ∂u/∂t = ∂y(η ∂y u) + ∂z(η ∂z u) + ρp φ g sin β,   η = μ(I, q6) P / |γ̇|,  |γ̇| = |∇u|,
 //

@@ -1,6 +1,6 @@
 #pragma once
 // The library entry point of the continuum model: a scene, a rheology and a q6 map in, the
-// predicted cross-section field out (docs/formats.md "Field"), with its outcome stated.
+// predicted cross-section field out (docs/formats.md "Field (HDF5)"), with its outcome stated.
 //
 // What is solved is only what the scene needs: a z-independent scene (frictionless walls, or
 // Coulomb walls with μw = 0, and q6 constant across the width) is solved in 1D; a mirror-symmetric

@@ -1,5 +1,5 @@
 #pragma once
-// Which bins a rheology fit uses (DESIGN.md "Rheology"; the paper's Fig. 4 uses q6 > 0.93 and
+// Which bins a rheology fit uses (docs/physics.md "Rheology"; the paper's Fig. 4 uses q6 > 0.93 and
 // q6 < 0.2). The rules, applied in this order; a bin is counted by the first rule that drops it:
 //   1. undefined:      a NaN among I, μ, φ, q6, mu_std, phi_std (an empty bin above the surface)
 //   2. not flowing:    I < I_floor (the fixed bed; negative I too)

@@ -1,5 +1,5 @@
 #pragma once
-// Fit data from CSV, for coarse-grained data from other DEM codes (DESIGN.md "Interfaces"):
+// Fit data from CSV, for coarse-grained data from other DEM codes (docs/formats.md "CSV for fit"):
 // a header naming the columns I, mu, phi, q6 (required, any order) and mu_std, phi_std (optional),
 // then one bin per row. Blank lines and lines starting with '#' are skipped. Every value must be
 // a finite, non-negative number; a bad row is an Error naming file:line and the column.

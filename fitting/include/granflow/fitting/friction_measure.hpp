@@ -1,7 +1,7 @@
 #pragma once
 // Which friction coefficient and inertial number a fit is made on.
 //
-// invariant (the paper's and DESIGN.md's definition): μ = |τ|/P with |τ| = √(½ τ:τ) of the whole
+// invariant (the paper's definition, docs/physics.md): μ = |τ|/P with |τ| = √(½ τ:τ) of the whole
 //   deviatoric stress and P = −tr σ/3, I = γ̇ d/√(P/ρp) with γ̇ = ∂vx/∂y — the profiles' own
 //   `mu` and `inertial_number`.
 // continuum: the quantities the continuum model relates. Its closure is the anti-plane shear

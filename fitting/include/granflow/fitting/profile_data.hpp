@@ -1,5 +1,5 @@
 #pragma once
-// Fit data from a profiles file (DESIGN.md "Profiles HDF5"): every [iy][iz] bin becomes a FitBin
+// Fit data from a profiles file (docs/formats.md "Profiles (HDF5)"): every [iy][iz] bin becomes a FitBin
 // with /mean and /std of inertial_number, mu, phi and q6, its height above the base y = 0 and its
 // depth below the free surface of its column.
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// The one definition of granflow's local rheology (DESIGN.md "Rheology"; Jop, Forterre &
+// The one definition of granflow's local rheology (docs/physics.md "Rheology"; Jop, Forterre &
 // Pouliquen 2006; Mandal & Khakhar, Table I). Templated on the scalar so that Ceres autodiff
 // (ceres::Jet) and the continuum solver (double) evaluate the same expressions.
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// The rheology JSON file (DESIGN.md "Rheology JSON"):
+// The rheology JSON file (docs/formats.md "Rheology (JSON)"):
 //   {"disordered": {q6, mu_s, mu_m, I0, phi_max, a, b, stderr{...}, n_points, rms},
 //    "ordered": {...}, "interpolation": "linear_q6"}
 // stderr, n_points and rms are optional (the paper's Table I has none). A fit also writes, all

@@ -1,5 +1,5 @@
 #pragma once
-// The field file: a continuum prediction on the cross-section (DESIGN.md "Field HDF5").
+// The field file: a continuum prediction on the cross-section (docs/formats.md "Field (HDF5)").
 //   /grid/y, /grid/z              cell centres
 //   /field/<name>                 [ny][nz]: vx, phi, pressure, inertial_number, mu, q6, ...
 //   /wall/<name>                  along y at the sidewall: slip velocity, wall shear stress, ...

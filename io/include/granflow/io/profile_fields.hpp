@@ -1,5 +1,5 @@
 #pragma once
-// The coarse-grained fields of a profiles file (DESIGN.md "Profiles HDF5"), each a [ny][nz] map
+// The coarse-grained fields of a profiles file (docs/formats.md "Profiles (HDF5)"), each a [ny][nz] map
 // under /mean and /std. `[measure] fields` selects among these names.
 #include <string>
 #include <vector>

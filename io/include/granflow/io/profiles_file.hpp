@@ -1,5 +1,5 @@
 #pragma once
-// The profiles file: coarse-grained DEM cross-section profiles (DESIGN.md "Profiles HDF5").
+// The profiles file: coarse-grained DEM cross-section profiles (docs/formats.md "Profiles (HDF5)").
 //   /scene        attributes: every scene value, and the TOML text
 //   /grid/y, /grid/z            bin centres
 //   /mean/<field>, /std/<field> [ny][nz], mean and standard deviation over the sets

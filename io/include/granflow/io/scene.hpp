@@ -1,6 +1,6 @@
 #pragma once
 // A scene: the channel, its particles, the DEM run, the measurements and the continuum solve.
-// Read from TOML (docs/formats.md "Scene"); every key has a default from the reference paper's
+// Read from TOML (docs/formats.md "Scene (TOML)"); every key has a default from the reference paper's
 // base case, every value a physical range. Units: d = 1, m(d = 1) = 1, g = 1.
 #include <cstdint>
 #include <optional>
