@@ -74,7 +74,7 @@ std::string set_trend_text(const io::Profiles& p) {
 
 void print_summary(const io::Scene& scene, const io::Profiles& profiles, const std::string& output_path,
                    const std::string& unit) {
-  const bool steady = profiles.measurement_notes.at("steady_state") == "reached";
+  const bool steady = profiles.steady_state == io::SteadyState::reached;
   std::printf("granflow dem: wrote %s: %lld particles (base cut from a bed of packing fraction %.3f), %zu x %zu "
               "bins, %lld sets of %g; steady state %s; %s; %.3g particle-steps/s on %d %s%s, wall time %s\n",
               output_path.c_str(), static_cast<long long>(scene.particles.count),

@@ -85,7 +85,7 @@ MeasureFit fit_measure(fitting::FrictionMeasure measure, const std::vector<io::P
   fitting::FitData bins;
   fitting::WallBins wall;
   for (std::size_t r = 0; r < runs.size(); ++r) {
-    if (runs[r].measurement_notes.at("steady_state") != "reached") continue;  // transients are not rheology
+    if (runs[r].steady_state != io::SteadyState::reached) continue;  // transients are not rheology
     fitting::FitData more = fitting::profile_bins(runs[r], paths[r].string(), measure);
     bins.insert(bins.end(), more.begin(), more.end());
     if (measure == fitting::FrictionMeasure::continuum) wall.add(runs[r], paths[r].string());
@@ -147,7 +147,7 @@ void run_demo() {
     std::printf("  %s: N = %lld, beta = %g, mu_pw = %g, %lld sets of %g, steady state %s\n", p.filename().c_str(),
                 static_cast<long long>(runs.back().scene.particles.count), runs.back().scene.channel.inclination_deg,
                 runs.back().scene.channel.wall_friction, static_cast<long long>(runs.back().scene.run.sets),
-                runs.back().scene.run.set_time, runs.back().measurement_notes.at("steady_state").c_str());
+                runs.back().scene.run.set_time, io::steady_state_text(runs.back().steady_state.value()).c_str());
   }
 
   // 1–2. The fits, the paper's measure beside the paper.
@@ -204,7 +204,7 @@ void run_demo() {
   using ProfileSet = std::pair<const std::vector<io::Profiles>*, const std::vector<fs::path>*>;
   for (const auto& [set, files] : {ProfileSet{&runs, &paths}, ProfileSet{&held_out_runs, &held_out}})
     for (std::size_t r = 0; r < set->size(); ++r)
-      if ((*set)[r].measurement_notes.at("steady_state") == "reached")
+      if ((*set)[r].steady_state == io::SteadyState::reached)
         steady.push_back(&(*set)[r]), steady_paths.push_back((*files)[r]);
   if (steady.size() >= 3) {
     std::printf("\nleave-one-out: each steady shipped scene predicted with the continuum-measure fit to the others\n");

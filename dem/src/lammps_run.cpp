@@ -305,7 +305,7 @@ io::Profiles run_lammps_profiles(const io::Scene& scene, const LammpsRunOptions&
   p.provenance.wall_time_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   p.provenance.particle_steps_per_second =
       measure_seconds > 0.0 ? measure_steps * double(scene.particles.count) / measure_seconds : 0.0;
-  p.measurement_notes["steady_state"] = steady ? "reached" : "not reached";
+  p.steady_state = steady ? io::SteadyState::reached : io::SteadyState::not_reached;
   p.measurement_notes["engine"] = version.empty() ? "lammps" : version;
   p.measurement["steady_state_time"] = steady ? t : -1.0;
   p.measurement["tilt_time"] = settle_time;

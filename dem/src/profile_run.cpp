@@ -281,7 +281,7 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
   p.provenance.particle_steps_per_second =
       state.measure_wall_seconds > 0 ? state.measure_particle_steps / state.measure_wall_seconds : 0.0;
   const bool reached = std::isfinite(state.steady_time);
-  p.measurement_notes["steady_state"] = reached ? "reached" : "not reached";
+  p.steady_state = reached ? io::SteadyState::reached : io::SteadyState::not_reached;
   p.measurement["steady_state_time"] = reached ? state.steady_time - state.tilt_time : -1.0;
   p.measurement["tilt_time"] = state.tilt_time;
   p.measurement["measurement_start"] = state.set_start - double(scene.run.sets) * scene.run.set_time;

@@ -14,7 +14,26 @@ void check_shape(const std::string& where, const SectionMap& map, std::size_t ro
   }
 }
 
+constexpr const char* kSteadyStateAttribute = "steady_state";
+
+SteadyState parse_steady_state(const std::string& text, const std::string& where) {
+  for (const SteadyState outcome : {SteadyState::reached, SteadyState::not_reached})
+    if (text == steady_state_text(outcome)) return outcome;
+  throw Error(where + ": steady_state is \"" + text + "\", not \"reached\" or \"not reached\"");
+}
+
+// The string attributes of /measurement: the notes and the steady-state outcome, in name order.
+std::map<std::string, std::string> measurement_texts(const Profiles& p) {
+  std::map<std::string, std::string> texts = p.measurement_notes;
+  if (p.steady_state) texts[kSteadyStateAttribute] = steady_state_text(*p.steady_state);
+  return texts;
+}
+
 }  // namespace
+
+std::string steady_state_text(SteadyState outcome) {
+  return outcome == SteadyState::reached ? "reached" : "not reached";
+}
 
 const SectionMap& Profiles::field(const std::string& name) const {
   auto it = mean.find(name);
@@ -46,7 +65,7 @@ void write_profiles(const std::string& path, const Profiles& p) {
     out.write("/fine/number_density", p.fine_number_density);
     out.attribute("/measurement", "ny", static_cast<std::int64_t>(p.ny()));
     for (const auto& [name, value] : p.measurement) out.attribute("/measurement", name, value);
-    for (const auto& [name, value] : p.measurement_notes) out.attribute("/measurement", name, value);
+    for (const auto& [name, value] : measurement_texts(p)) out.attribute("/measurement", name, value);
     for (const auto& [name, series] : p.history) out.write("/history/" + name, series);
     if (p.set_flow_rate.size() > 0) out.write("/sets/flow_rate", p.set_flow_rate);
     for (const auto& [name, map] : p.wall_mean) out.write("/wall/mean/" + name, map);
@@ -72,8 +91,9 @@ Profiles read_profiles(const std::string& path) {
   p.fine_number_density = in.read_map("/fine/number_density");
   for (const std::string& name : in.attribute_names("/measurement")) {
     if (name == "ny") continue;
-    if (in.is_string_attribute("/measurement", name)) p.measurement_notes[name] = in.read_string("/measurement", name);
-    else p.measurement[name] = in.read_number("/measurement", name);
+    if (!in.is_string_attribute("/measurement", name)) p.measurement[name] = in.read_number("/measurement", name);
+    else if (name == kSteadyStateAttribute) p.steady_state = parse_steady_state(in.read_string("/measurement", name), path);
+    else p.measurement_notes[name] = in.read_string("/measurement", name);
   }
   if (in.has("/history"))
     for (const std::string& name : in.members("/history")) p.history[name] = in.read_vector("/history/" + name);

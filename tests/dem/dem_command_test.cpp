@@ -134,7 +134,7 @@ TEST(DemCommand, WritesProfilesWithProvenanceAndResumes) {
   EXPECT_GT(p.provenance.particle_steps_per_second, 0.0);
   EXPECT_THAT(p.provenance.command_line, HasSubstr("--checkpoint-every 0.25"));
   EXPECT_TRUE(p.measurement.count("q6_cutoff"));
-  EXPECT_TRUE(p.measurement_notes.count("steady_state"));
+  EXPECT_TRUE(p.steady_state.has_value());
   EXPECT_TRUE(std::filesystem::exists(out + ".checkpoint.h5"));
   std::ifstream dump(out + ".snapshots.dump");
   std::string first;

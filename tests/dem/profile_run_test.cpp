@@ -82,7 +82,7 @@ TEST(ProfileRun, StaticBedCarriesItsWeight) {
   io::Scene scene = small_scene(0.0, 400, 2.0, 2);
   scene.run.steady_window = 5.0;
   io::Profiles p = run_profiles(scene, ProfileRunOptions{});
-  EXPECT_EQ(p.measurement_notes.at("steady_state"), "reached");
+  EXPECT_EQ(p.steady_state, io::SteadyState::reached);
   const std::size_t top = top_row(p);
   ASSERT_GT(top, 6u);
   for (std::size_t i = 1; i + 2 < top; ++i) {
@@ -105,7 +105,7 @@ TEST(ProfileRun, TiltedBedCarriesItsDownslopeWeightOnBaseAndWalls) {
   scene.channel.wall_friction = 0.5;
   scene.run.steady_window = 5.0;
   io::Profiles p = run_profiles(scene, ProfileRunOptions{});
-  ASSERT_EQ(p.measurement_notes.at("steady_state"), "reached");
+  ASSERT_EQ(p.steady_state, io::SteadyState::reached);
   const io::SectionMap& tau_w = p.wall_mean.at("shear_stress");
   const io::SectionMap& sigma_w = p.wall_mean.at("normal_stress");
   const std::size_t top = top_row(p);
@@ -197,7 +197,7 @@ TEST(ProfileRun, AResumedTransientWithALongerWaitWaitsAgainBeforeMeasuring) {
   granflow::testing::ScratchFolder dir;
   auto [scene, options] = never_steady_run(dir, 1.0);
   const io::Profiles first = run_profiles(scene, options);
-  ASSERT_EQ(first.measurement_notes.at("steady_state"), "not reached");
+  ASSERT_EQ(first.steady_state, io::SteadyState::not_reached);
   const double tilt = first.measurement.at("tilt_time");
   const double first_start = first.measurement.at("measurement_start");
   EXPECT_NEAR(first_start - tilt, 2.0, 1e-3);  // settle_time + max_steady_wait
@@ -213,7 +213,7 @@ TEST(ProfileRun, AResumedTransientWithALongerWaitWaitsAgainBeforeMeasuring) {
   // windows of 1, so the new sets start at tilt + 5 and end at tilt + 7.
   EXPECT_NEAR(longer.measurement.at("measurement_start") - tilt, 5.0, 1e-3);
   EXPECT_EQ(longer.measurement.at("tilt_time"), tilt);
-  EXPECT_EQ(longer.measurement_notes.at("steady_state"), "not reached");
+  EXPECT_EQ(longer.steady_state, io::SteadyState::not_reached);
   const Eigen::VectorXd& time = longer.history.at("time");
   EXPECT_NEAR(time[0], first.history.at("time")[0], 1e-12);
   EXPECT_NEAR(time[time.size() - 1] - tilt, 7.0, 0.2);

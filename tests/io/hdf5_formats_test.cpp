@@ -49,7 +49,7 @@ Profiles sample_profiles() {
   p.fine_number_density = pattern(800, 6, 99.0);
   p.measurement["steady_state_time"] = 812.5;
   p.measurement["q6_cutoff"] = 1.38;
-  p.measurement_notes["steady_state"] = "reached";
+  p.steady_state = SteadyState::reached;
   p.history["time"] = Eigen::VectorXd::LinSpaced(7, 0.0, 3.0);
   p.history["flow_velocity"] = Eigen::VectorXd::LinSpaced(7, 1.0, 1.0 / 3.0);
   p.set_flow_rate = Eigen::Vector4d(10.5, 10.25, 1.0 / 3.0, 10.0);
@@ -83,6 +83,7 @@ TEST(ProfilesFile, RoundTripIsBitForBit) {
   EXPECT_TRUE(bitwise_equal(q.fine_number_density, p.fine_number_density));
   EXPECT_EQ(q.measurement, p.measurement);
   EXPECT_EQ(q.measurement_notes, p.measurement_notes);
+  EXPECT_EQ(q.steady_state, p.steady_state);
   ASSERT_EQ(q.history.size(), p.history.size());
   for (const auto& [name, series] : p.history) EXPECT_TRUE(bitwise_equal(q.history.at(name), series)) << name;
   EXPECT_TRUE(bitwise_equal(q.set_flow_rate, p.set_flow_rate));

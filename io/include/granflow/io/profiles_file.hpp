@@ -13,6 +13,7 @@
 //                               dem/coarse_grain.hpp); optional
 //   /provenance   version, command line, wall time, threads, particle_steps_per_second
 #include <map>
+#include <optional>
 #include <string>
 
 #include "granflow/io/hdf5_file.hpp"
@@ -23,6 +24,12 @@ namespace granflow::io {
 
 constexpr int kProfilesFormatVersion = 1;
 
+// Whether the run's steady-state test passed before its sets were measured (otherwise the
+// averages are of a transient). In the file: the /measurement attribute steady_state.
+enum class SteadyState { reached, not_reached };
+// The file's text of an outcome: "reached" or "not reached".
+std::string steady_state_text(SteadyState outcome);
+
 struct Profiles {
   Scene scene;
   Eigen::VectorXd y, z;
@@ -31,6 +38,7 @@ struct Profiles {
   SectionMap fine_number_density;
   std::map<std::string, double> measurement;
   std::map<std::string, std::string> measurement_notes;
+  std::optional<SteadyState> steady_state;  // absent in profiles not made by a DEM run (dumps)
   std::map<std::string, Eigen::VectorXd> history;
   Eigen::VectorXd set_flow_rate;
   std::map<std::string, SectionMap> wall_mean, wall_std;  // [ny][2]; empty: not measured
