@@ -44,7 +44,7 @@ HistoryRun history_of(const std::string& path) {
   HistoryRun h;
   if (!dem::profiles_path_of_checkpoint(path).empty()) {
     const dem::RunStatus s = dem::read_run_status(path);
-    h.label = run_label(s.scene) + " (" + s.stage + ")";
+    h.label = run_label(s.scene) + " (" + dem::run_stage_name(s.stage) + ")";
     const double tilt = s.tilt_time;
     h.time = s.history.time;
     h.kinetic_energy = s.history.kinetic_energy;

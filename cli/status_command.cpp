@@ -28,7 +28,7 @@ void print_status(const std::vector<std::string>& paths) {
     const std::string profiles = dem::profiles_path_of_checkpoint(paths[r]);
     const std::string name = std::filesystem::path(profiles.empty() ? paths[r] : profiles).stem().string();
     const std::string sets = std::to_string(s.sets_done) + "/" + std::to_string(s.scene.run.sets);
-    std::printf("%-44s %-10s %8.1f %8s %5s %9s %9s %8s %8s %7s %7s %8s\n", name.c_str(), s.stage.c_str(), s.time,
+    std::printf("%-44s %-10s %8.1f %8s %5s %9s %9s %8s %8s %7s %7s %8s\n", name.c_str(), dem::run_stage_name(s.stage).c_str(), s.time,
                 table_cell(s.time - s.tilt_time, "%.1f").c_str(), sets.c_str(),
                 table_cell(s.steady_time - s.tilt_time, "%.1f").c_str(), table_cell(s.wait_left, "%.1f").c_str(),
                 table_cell(s.flow_velocity, "%.3g").c_str(), table_cell(s.flow_velocity_window_ago, "%.3g").c_str(),

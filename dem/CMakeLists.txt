@@ -1,8 +1,8 @@
 # granflow_dem: the DEM of the channel, four libraries with one-way dependencies (on io below them):
 #   engine       the native simulation: particles, contacts, neighbour list, base, settling, checkpoint
 #   measurement  what is measured on frames of a flow, whichever engine made them
-#   run          the native profile run
-#   lammps       the same scene through LAMMPS: deck, dumps, staged lmp runs
+#   run          the run schedule over an engine interface, and the native engine that implements it
+#   lammps       the same scene through LAMMPS: deck, dumps, and the engine of staged lmp runs
 # All public headers are granflow/dem/x.hpp.
 add_library(granflow_dem_engine
   engine/src/bumpy_base.cpp
@@ -29,7 +29,10 @@ target_include_directories(granflow_dem_measurement PUBLIC measurement/include)
 target_link_libraries(granflow_dem_measurement PUBLIC granflow_io)
 
 add_library(granflow_dem_run
+  run/src/native_engine.cpp
   run/src/profile_run.cpp
+  run/src/run_schedule.cpp
+  run/src/run_state.cpp
   run/src/simulation_frame.cpp)
 target_include_directories(granflow_dem_run PUBLIC run/include)
 target_link_libraries(granflow_dem_run PUBLIC granflow_dem_engine granflow_dem_measurement)
@@ -37,10 +40,12 @@ target_link_libraries(granflow_dem_run PUBLIC granflow_dem_engine granflow_dem_m
 add_library(granflow_dem_lammps
   lammps/src/lammps_deck.cpp
   lammps/src/lammps_dump.cpp
+  lammps/src/lammps_engine.cpp
   lammps/src/lammps_profiles.cpp
-  lammps/src/lammps_run.cpp)
+  lammps/src/lammps_run.cpp
+  lammps/src/lammps_stages.cpp)
 target_include_directories(granflow_dem_lammps PUBLIC lammps/include)
-target_link_libraries(granflow_dem_lammps PUBLIC granflow_dem_engine granflow_dem_measurement)
+target_link_libraries(granflow_dem_lammps PUBLIC granflow_dem_run granflow_dem_engine granflow_dem_measurement)
 
 add_library(granflow_dem INTERFACE)
 target_link_libraries(granflow_dem INTERFACE granflow_dem_engine granflow_dem_measurement granflow_dem_run

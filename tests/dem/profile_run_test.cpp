@@ -325,7 +325,7 @@ TEST(ProfileRun, RunStatusReadsTheStageTimesAndDriftsOfACheckpoint) {
   const double tilt = whole.measurement.at("tilt_time");
 
   RunStatus done = read_run_status(options.checkpoint_path);
-  EXPECT_EQ(done.stage, "measuring");
+  EXPECT_EQ(done.stage, RunStage::measuring);
   EXPECT_EQ(done.sets_done, 2u);
   EXPECT_EQ(done.tilt_time, tilt);
   EXPECT_TRUE(std::isnan(done.steady_time));
@@ -352,7 +352,7 @@ TEST(ProfileRun, RunStatusReadsTheStageTimesAndDriftsOfACheckpoint) {
   std::filesystem::remove(options.checkpoint_path);
   EXPECT_THROW(run_profiles(scene, options), RunCrash);
   RunStatus waiting = read_run_status(options.checkpoint_path);
-  EXPECT_EQ(waiting.stage, "transient");
+  EXPECT_EQ(waiting.stage, RunStage::transient);
   EXPECT_EQ(waiting.sets_done, 0u);
   EXPECT_NEAR(waiting.wait_left, tilt + 1.0 + 3.0 - waiting.time, 1e-9);
   EXPECT_GT(waiting.wait_left, 1.0);

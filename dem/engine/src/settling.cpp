@@ -1,5 +1,7 @@
 #include "granflow/dem/settling.hpp"
 
+#include "granflow/io/error.hpp"
+
 namespace granflow::dem {
 
 double settle_untilted(Simulation& sim, const SettleOptions& options, const ProgressCallback& progress) {
@@ -23,6 +25,12 @@ double settle_untilted(Simulation& sim, const SettleOptions& options, const Prog
   sim.set_model(relaxed);
   sim.advance(options.relax_time, "settling", progress);
   return sim.time() - start;
+}
+
+void require_settled_state_of(const io::Scene& scene, const Simulation& settled, const std::string& command) {
+  if (settled.particles().size() != std::size_t(scene.particles.count))
+    throw Error(command + ": the settled state has " + std::to_string(settled.particles().size()) +
+                " particles, the scene " + std::to_string(scene.particles.count));
 }
 
 }  // namespace granflow::dem

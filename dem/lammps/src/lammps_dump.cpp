@@ -287,4 +287,30 @@ MeasurementFrame read_lammps_frame(const io::Scene& scene, const LammpsDumpFrame
   return frame;
 }
 
+std::map<std::int64_t, LammpsDumpStep> index_lammps_dump_steps(const std::vector<std::string>& paths) {
+  std::map<std::int64_t, LammpsDumpStep> steps;
+  for (const std::string& path : paths)
+    for (const LammpsDumpFrameIndex& f : index_lammps_dump(path)) {
+      auto& slot = f.kind == LammpsDumpKind::particles ? steps[f.step].particles : steps[f.step].contacts;
+      if (slot)
+        throw Error(f.path + ":" + std::to_string(f.line) + ": a second " +
+                    (f.kind == LammpsDumpKind::particles ? "particles" : "contacts") + " frame of step " +
+                    std::to_string(f.step) + " (the first is in " + slot->path + ")");
+      slot = f;
+    }
+  return steps;
+}
+
+MeasurementFrame read_lammps_step(const io::Scene& scene, std::int64_t step, const LammpsDumpStep& frames, bool contacts) {
+  if (!frames.particles) {
+    const LammpsDumpFrameIndex& c = *frames.contacts;
+    throw Error(c.path + ":" + std::to_string(c.line) + ": contacts of step " + std::to_string(step) +
+                " without a particles dump of that step");
+  }
+  if (contacts && !frames.contacts)
+    throw Error(frames.particles->path + ":" + std::to_string(frames.particles->line) + ": no contacts dump of step " +
+                std::to_string(step) + " (the scene's stress fields need one per particles frame)");
+  return read_lammps_frame(scene, *frames.particles, contacts ? &*frames.contacts : nullptr);
+}
+
 }  // namespace granflow::dem

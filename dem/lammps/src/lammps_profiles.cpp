@@ -1,8 +1,5 @@
 #include "granflow/dem/lammps_profiles.hpp"
 
-#include <algorithm>
-#include <map>
-
 #include "granflow/dem/lammps_deck.hpp"
 #include "granflow/dem/lammps_dump.hpp"
 #include "granflow/io/error.hpp"
@@ -15,31 +12,9 @@ LammpsDumpMeasurement::LammpsDumpMeasurement(const io::Scene& scene)
       set_steps_(lammps_steps(scene.run.set_time, scene.run.dt)) {}
 
 void LammpsDumpMeasurement::add_dumps(const std::vector<std::string>& paths) {
-  struct Step {
-    std::optional<LammpsDumpFrameIndex> particles, contacts;
-  };
-  std::map<std::int64_t, Step> steps;
-  for (const std::string& path : paths)
-    for (const LammpsDumpFrameIndex& f : index_lammps_dump(path)) {
-      auto& slot = f.kind == LammpsDumpKind::particles ? steps[f.step].particles : steps[f.step].contacts;
-      if (slot)
-        throw Error(f.path + ":" + std::to_string(f.line) + ": a second " +
-                    (f.kind == LammpsDumpKind::particles ? "particles" : "contacts") + " frame of step " +
-                    std::to_string(f.step) + " (the first is in " + slot->path + ")");
-      slot = f;
-    }
-  for (const auto& [step, frames] : steps) {
+  for (const auto& [step, frames] : index_lammps_dump_steps(paths)) {
     if (last_step_ && step <= *last_step_) continue;
-    if (!frames.particles) {
-      const LammpsDumpFrameIndex& c = *frames.contacts;
-      throw Error(c.path + ":" + std::to_string(c.line) + ": contacts of step " + std::to_string(step) +
-                  " without a particles dump of that step");
-    }
-    if (contacts_ && !frames.contacts && first_step_)
-      throw Error(frames.particles->path + ":" + std::to_string(frames.particles->line) + ": no contacts dump of step " +
-                  std::to_string(step) + " (the scene's stress fields need one per particles frame)");
-    const MeasurementFrame frame =
-        read_lammps_frame(scene_, *frames.particles, contacts_ && first_step_ ? &*frames.contacts : nullptr);
+    const MeasurementFrame frame = read_lammps_step(scene_, step, frames, contacts_ && first_step_);
     if (!first_step_) {
       first_step_ = step;
       setup_ = measurement_setup(scene_, frame);
@@ -83,11 +58,8 @@ io::Profiles LammpsDumpMeasurement::finish() {
   io::Profiles p = combine_sets(*grid_, sets_);
   p.scene = scene_;
   p.measurement["measurement_start"] = double(*first_step_) * scene_.run.dt;
-  p.measurement["set_time"] = scene_.run.set_time;
-  p.measurement["sample_interval"] = scene_.run.sample_interval;
-  p.measurement["q6_cutoff"] = setup_.q6_cutoff;
+  record_measurement_setup(scene_, setup_, p);
   p.measurement["frames_left_out"] = double(left_out_);
-  p.measurement_notes["q6_cutoff_source"] = setup_.q6_cutoff_source;
   p.measurement_notes["engine"] = "lammps";
   return p;
 }

@@ -40,4 +40,11 @@ bool measurement_needs_contacts(const io::Scene& scene) {
          FieldNeeds::for_fields({scene.measure.fields.begin(), scene.measure.fields.end()}).stress;
 }
 
+void record_measurement_setup(const io::Scene& scene, const MeasurementSetup& setup, io::Profiles& profiles) {
+  profiles.measurement["set_time"] = scene.run.set_time;
+  profiles.measurement["sample_interval"] = scene.run.sample_interval;
+  profiles.measurement["q6_cutoff"] = setup.q6_cutoff;
+  profiles.measurement_notes["q6_cutoff_source"] = setup.q6_cutoff_source;
+}
+
 }  // namespace granflow::dem

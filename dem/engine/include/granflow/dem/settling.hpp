@@ -22,4 +22,7 @@ struct SettleOptions {
 // Returns the simulated settling time (soft phase and relaxation).
 double settle_untilted(Simulation& sim, const SettleOptions& options, const ProgressCallback& progress = {});
 
+// Throws unless a given settled state has the scene's particle count (`command` names the caller).
+void require_settled_state_of(const io::Scene& scene, const Simulation& settled, const std::string& command);
+
 }  // namespace granflow::dem

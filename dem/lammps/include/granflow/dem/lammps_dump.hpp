@@ -14,6 +14,8 @@
 // branch x_flowing − x_base when the base sphere comes first); a sidewall contact with branch
 // x_i − contact point. Branches across the periodic x boundary use the nearest image.
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,5 +45,16 @@ std::vector<LammpsDumpFrameIndex> index_lammps_dump(const std::string& path);
 // wrong atom count, a missing column or an unparsable value.
 MeasurementFrame read_lammps_frame(const io::Scene& scene, const LammpsDumpFrameIndex& particles,
                                    const LammpsDumpFrameIndex* contacts);
+
+// The particles and contacts frames of one timestep.
+struct LammpsDumpStep {
+  std::optional<LammpsDumpFrameIndex> particles, contacts;
+};
+// The frames of these dump files by timestep (files in any order). Throws naming both places when
+// a step has two frames of one kind.
+std::map<std::int64_t, LammpsDumpStep> index_lammps_dump_steps(const std::vector<std::string>& paths);
+// A step's measurement frame, with its contacts when `contacts`. Throws for contacts without a
+// particles frame, or no contacts frame where they are wanted.
+MeasurementFrame read_lammps_step(const io::Scene& scene, std::int64_t step, const LammpsDumpStep& frames, bool contacts);
 
 }  // namespace granflow::dem

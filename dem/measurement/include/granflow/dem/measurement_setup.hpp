@@ -8,6 +8,7 @@
 
 #include "granflow/dem/coarse_grain.hpp"
 #include "granflow/dem/measurement_frame.hpp"
+#include "granflow/io/profiles_file.hpp"
 #include "granflow/io/scene.hpp"
 
 namespace granflow::dem {
@@ -26,5 +27,7 @@ BinGrid measurement_grid(const io::Scene& scene, double bin_height);
 CoarseGrainOptions coarse_grain_options(const io::Scene& scene, double q6_cutoff);
 // Whether the scene's fields need the contacts (a stress field is asked for).
 bool measurement_needs_contacts(const io::Scene& scene);
+// The setup's attributes of /measurement: set_time, sample_interval, q6_cutoff and its source.
+void record_measurement_setup(const io::Scene& scene, const MeasurementSetup& setup, io::Profiles& profiles);
 
 }  // namespace granflow::dem

@@ -1,23 +1,17 @@
 #pragma once
-// A profile run: the DEM measurement of a scene from start to profiles (granflow dem).
-//   1. build the channel (bumpy base, N particles) and settle it untilted — or start from a given
-//      settled state (options.settled: its particles, base, contact histories and time; the model
-//      is the scene's), e.g. one bed that both engines flow from (lammps_run.hpp);
-//   2. tilt to β and run at least settle_time, then until the steady-state test of
-//      steady_state.hpp passes or max_steady_wait more has passed (then the file says
-//      steady_state = "not reached": the averages are of a transient);
-//   3. fix the bins (up to the flow's top) and the q6 cut-off (scene value, or the first minimum
-//      of the in-layer g(r) of the first measured state), then average `sets` consecutive
-//      windows of set_time, sampling every sample_interval;
-//   4. mean and standard deviation over the sets → io::Profiles, with the run's history of
-//      kinetic energy and mass-averaged vx from the tilt on (every observation_interval in the
-//      transient, every sample in the sets), each set's flow rate and its trend test
-//      (set_trend.hpp: "set_trend" = none / drifting — a transient that passed step 2 shows here).
+// A profile run: the DEM measurement of a scene from start to profiles (granflow dem), the
+// schedule of run_schedule.hpp (settle, tilt, wait for the steady state, sets, combine) on the
+// native engine (native_engine.hpp). It builds the channel (bumpy base, N particles) and settles
+// it untilted — or starts from a given settled state (options.settled: its particles, base,
+// contact histories and time; the model is the scene's), e.g. one bed that both engines flow from
+// (lammps_run.hpp). The q6 cut-off is the scene's value or the first minimum of the in-layer g(r)
+// of the first measured state; the run's history of kinetic energy and mass-averaged vx is
+// observed every observation_interval in the transient and at every sample in the sets.
 // Checkpoints (the whole simulation plus the measurement in progress) are written every
 // checkpoint_every of simulated time and at every stage end; a resumed run continues exactly
-// (bit-identical with one thread). A run that measured a transient (step 2 ran out of wait),
-// resumed with a longer max_steady_wait, goes back to step 2 from its last state and drops those
-// sets. A resumed run may change only run.max_steady_wait, before its first set starts run.sets,
+// (bit-identical with one thread). A run that measured a transient (its wait for the steady state ran
+// out), resumed with a longer max_steady_wait, goes back to waiting from its last state and drops
+// those sets. A resumed run may change only run.max_steady_wait, before its first set starts run.sets,
 // run.set_time and run.sample_interval, and after it run.sets up from the sets done (a finished
 // run resumed with more sets continues its measurement: the same profiles as one run with that
 // many sets); any other change of the scene is refused.
@@ -27,6 +21,7 @@
 #include <string>
 
 #include "granflow/dem/flow_history.hpp"
+#include "granflow/dem/run_state.hpp"
 #include "granflow/dem/simulation.hpp"
 #include "granflow/dem/steady_state.hpp"
 #include "granflow/io/profiles_file.hpp"
@@ -64,7 +59,7 @@ std::string profiles_path_of_checkpoint(const std::string& checkpoint_path);
 // and the steady-state test of steady_state.hpp on the last run.steady_window of its history.
 struct RunStatus {
   io::Scene scene;
-  std::string stage;            // settling, transient, measuring
+  RunStage stage = RunStage::settling;
   double time = 0.0;            // simulated
   double tilt_time = NAN;       // NaN while settling
   double steady_time = NAN;     // NaN: not reached (yet)
