@@ -4,48 +4,30 @@
 #   run          the run schedule over an engine interface, and the native engine that implements it
 #   lammps       the same scene through LAMMPS: deck, dumps, and the engine of staged lmp runs
 # All public headers are granflow/dem/x.hpp.
-add_library(granflow_dem_engine
-  engine/src/bumpy_base.cpp
-  engine/src/checkpoint.cpp
-  engine/src/contacts.cpp
-  engine/src/neighbour_list.cpp
-  engine/src/particle_insertion.cpp
-  engine/src/particle_state.cpp
-  engine/src/settling.cpp
-  engine/src/simulation.cpp
-  engine/src/snapshot.cpp)
-target_include_directories(granflow_dem_engine PUBLIC engine/include)
-target_link_libraries(granflow_dem_engine PUBLIC granflow_io OpenMP::OpenMP_CXX)
 
-add_library(granflow_dem_measurement
-  measurement/src/coarse_grain.cpp
-  measurement/src/flow_history.cpp
-  measurement/src/measurement_setup.cpp
-  measurement/src/q6.cpp
-  measurement/src/set_trend.cpp
-  measurement/src/sphere_bin_volume.cpp
-  measurement/src/steady_state.cpp)
-target_include_directories(granflow_dem_measurement PUBLIC measurement/include)
-target_link_libraries(granflow_dem_measurement PUBLIC granflow_io)
+# granflow_dem_NAME from NAME/src/SOURCES, its public headers in NAME/include.
+function(granflow_dem_library name)
+  cmake_parse_arguments(L "" "" "SOURCES;LINKS" ${ARGN})
+  list(TRANSFORM L_SOURCES PREPEND ${name}/src/)
+  add_library(granflow_dem_${name} ${L_SOURCES})
+  target_include_directories(granflow_dem_${name} PUBLIC ${name}/include)
+  target_link_libraries(granflow_dem_${name} PUBLIC ${L_LINKS})
+endfunction()
 
-add_library(granflow_dem_run
-  run/src/native_engine.cpp
-  run/src/profile_run.cpp
-  run/src/run_schedule.cpp
-  run/src/run_state.cpp
-  run/src/simulation_frame.cpp)
-target_include_directories(granflow_dem_run PUBLIC run/include)
-target_link_libraries(granflow_dem_run PUBLIC granflow_dem_engine granflow_dem_measurement)
-
-add_library(granflow_dem_lammps
-  lammps/src/lammps_deck.cpp
-  lammps/src/lammps_dump.cpp
-  lammps/src/lammps_engine.cpp
-  lammps/src/lammps_profiles.cpp
-  lammps/src/lammps_run.cpp
-  lammps/src/lammps_stages.cpp)
-target_include_directories(granflow_dem_lammps PUBLIC lammps/include)
-target_link_libraries(granflow_dem_lammps PUBLIC granflow_dem_run granflow_dem_engine granflow_dem_measurement)
+granflow_dem_library(engine
+  SOURCES bumpy_base.cpp checkpoint.cpp contacts.cpp neighbour_list.cpp particle_insertion.cpp particle_state.cpp
+          settling.cpp simulation.cpp snapshot.cpp
+  LINKS granflow_io OpenMP::OpenMP_CXX)
+granflow_dem_library(measurement
+  SOURCES coarse_grain.cpp flow_history.cpp measurement_setup.cpp q6.cpp set_trend.cpp sphere_bin_volume.cpp
+          steady_state.cpp
+  LINKS granflow_io)
+granflow_dem_library(run
+  SOURCES native_engine.cpp profile_run.cpp run_schedule.cpp run_state.cpp simulation_frame.cpp
+  LINKS granflow_dem_engine granflow_dem_measurement)
+granflow_dem_library(lammps
+  SOURCES lammps_deck.cpp lammps_dump.cpp lammps_engine.cpp lammps_profiles.cpp lammps_run.cpp lammps_stages.cpp
+  LINKS granflow_dem_run granflow_dem_engine granflow_dem_measurement)
 
 add_library(granflow_dem INTERFACE)
 target_link_libraries(granflow_dem INTERFACE granflow_dem_engine granflow_dem_measurement granflow_dem_run
