@@ -209,12 +209,31 @@ void CrossSectionAccumulator::add_order(const MeasurementFrame& frame) {
 
 SetFields CrossSectionAccumulator::finish() const {
   if (samples_ == 0) throw Error("coarse graining: an averaging set has no samples", ErrorKind::internal);
+  SetFields out;
+  finish_density_and_velocity(out.maps);  // φ and the mass-averaged velocity
+  finish_shear_rate(out.maps);            // ∂v̄x/∂y along each z column
+  if (needs_.fluctuations) {
+    const std::array<io::SectionMap, 6> sigma = finish_fluctuations(out.maps);  // u_rms and σ
+    if (needs_.stress) {
+      finish_stress(sigma, out.maps);  // σ, P, |τ|, μ, I
+      if (wall_complete_) out.wall = finish_wall_tractions();
+    }
+  }
+  if (needs_.q6) finish_order(out.maps);                              // q6 estimators and their floors
+  if (needs_.fine) out.fine_number_density = finish_fine_number_density();
+  keep_requested_fields(out.maps);
+  return out;
+}
+
+io::SectionMap CrossSectionAccumulator::empty_map() const {
+  return io::SectionMap(io::SectionMap::Constant(grid_.ny, grid_.nz, kNaN));
+}
+
+// φ = Σ V_in / (S V_bin), v̄ = Σ m v / Σ m in each bin.
+void CrossSectionAccumulator::finish_density_and_velocity(std::map<std::string, io::SectionMap>& f) const {
   const std::size_t ny = grid_.ny, nz = grid_.nz;
   const double S = double(samples_), V = grid_.bin_volume();
-  auto map = [&] { return io::SectionMap(io::SectionMap::Constant(ny, nz, kNaN)); };
-  SetFields out;
-  auto& f = out.maps;
-  io::SectionMap phi = map(), vx = map(), vy = map(), vz = map();
+  io::SectionMap phi = empty_map(), vx = empty_map(), vy = empty_map(), vz = empty_map();
   for (std::size_t i = 0; i < ny; ++i) {
     for (std::size_t k = 0; k < nz; ++k) {
       std::size_t b = index(i, k);
@@ -230,9 +249,14 @@ SetFields CrossSectionAccumulator::finish() const {
   f["vx"] = vx;
   f["vy"] = vy;
   f["vz"] = vz;
-  // Shear rate ∂v̄x/∂y along each z column: central differences inside, one-sided at the ends
-  // (or the paper's forward difference everywhere but the top bin).
-  io::SectionMap shear_rate = map();
+}
+
+// Shear rate ∂v̄x/∂y along each z column: central differences inside, one-sided at the ends
+// (or the paper's forward difference everywhere but the top bin).
+void CrossSectionAccumulator::finish_shear_rate(std::map<std::string, io::SectionMap>& f) const {
+  const std::size_t ny = grid_.ny, nz = grid_.nz;
+  const io::SectionMap& vx = f.at("vx");
+  io::SectionMap shear_rate = empty_map();
   for (std::size_t k = 0; k < nz; ++k) {
     for (std::size_t i = 0; i < ny; ++i) {
       if (ny < 2) continue;
@@ -248,99 +272,126 @@ SetFields CrossSectionAccumulator::finish() const {
     }
   }
   f["shear_rate"] = shear_rate;
-  if (needs_.fluctuations) {
-    io::SectionMap u = map();
-    std::array<io::SectionMap, 6> sigma;
-    for (auto& s : sigma) s = map();
-    for (std::size_t i = 0; i < ny; ++i) {
-      for (std::size_t k = 0; k < nz; ++k) {
-        std::size_t b = index(i, k);
-        if (mass_[b] <= 0.0) continue;
-        Vec3 mean{vx(i, k), vy(i, k), vz(i, k)};
-        auto mm = symmetric_outer(mean, mean);
-        std::array<double, 6> streaming;  // Σ w m v′⊗v′ = Σ w m v⊗v − M v̄⊗v̄
-        for (int c = 0; c < 6; ++c) streaming[c] = second_moment_[b][c] - mass_[b] * mm[c];
-        u(i, k) = std::sqrt(std::max(streaming[0] + streaming[3] + streaming[5], 0.0) / (3.0 * mass_[b]));
-        for (int c = 0; c < 6; ++c) {
-          double contact = needs_.stress ? contact_[b][c] : 0.0;
-          sigma[c](i, k) = -(streaming[c] + contact) / (S * V);
-        }
-      }
-    }
-    f["u_rms"] = u;
-    if (needs_.stress) {
-      io::SectionMap P = map(), tau_abs = map(), mu = map(), shear_stress = map(), I = map();
-      for (std::size_t i = 0; i < ny; ++i) {
-        for (std::size_t k = 0; k < nz; ++k) {
-          double sxx = sigma[0](i, k), sxy = sigma[1](i, k), sxz = sigma[2](i, k);
-          double syy = sigma[3](i, k), syz = sigma[4](i, k), szz = sigma[5](i, k);
-          double p = -(sxx + syy + szz) / 3.0;
-          // τ = −σ − Pδ; |τ| = √(½ τ:τ)
-          double txx = -sxx - p, tyy = -syy - p, tzz = -szz - p;
-          double tt = txx * txx + tyy * tyy + tzz * tzz + 2.0 * (sxy * sxy + sxz * sxz + syz * syz);
-          P(i, k) = p;
-          tau_abs(i, k) = std::sqrt(0.5 * tt);
-          shear_stress(i, k) = sxy;  // σxy: carried across a y-plane, positive for downslope flow
-          if (p > 0.0) {
-            mu(i, k) = tau_abs(i, k) / p;
-            I(i, k) = std::abs(shear_rate(i, k)) * options_.diameter / std::sqrt(p / io::kParticleDensity);
-          }
-        }
-      }
-      f["pressure"] = P;
-      f["shear_stress"] = shear_stress;
-      f["mu"] = mu;
-      f["inertial_number"] = I;
-      for (int c = 0; c < 6; ++c) f[kStressNames[c]] = sigma[c];
-      if (wall_complete_) {
-        io::SectionMap shear(ny, 2), normal(ny, 2);
-        const double area = S * grid_.length * grid_.dy;  // S samples of the wall strip Lx Δy
-        for (std::size_t i = 0; i < ny; ++i)
-          for (int side = 0; side < 2; ++side) {
-            shear(i, side) = wall_[i][2 * side] / area;
-            normal(i, side) = wall_[i][2 * side + 1] / area;
-          }
-        out.wall = {{"shear_stress", shear}, {"normal_stress", normal}};
+}
+
+// u_rms = √(tr Σ w m v′⊗v′ / 3M) and σ = −(streaming + contact) / (S V) (the contact part with a
+// stress field only).
+std::array<io::SectionMap, 6> CrossSectionAccumulator::finish_fluctuations(std::map<std::string, io::SectionMap>& f) const {
+  const std::size_t ny = grid_.ny, nz = grid_.nz;
+  const double S = double(samples_), V = grid_.bin_volume();
+  const io::SectionMap &vx = f.at("vx"), &vy = f.at("vy"), &vz = f.at("vz");
+  io::SectionMap u = empty_map();
+  std::array<io::SectionMap, 6> sigma;
+  for (auto& s : sigma) s = empty_map();
+  for (std::size_t i = 0; i < ny; ++i) {
+    for (std::size_t k = 0; k < nz; ++k) {
+      std::size_t b = index(i, k);
+      if (mass_[b] <= 0.0) continue;
+      Vec3 mean{vx(i, k), vy(i, k), vz(i, k)};
+      auto mm = symmetric_outer(mean, mean);
+      std::array<double, 6> streaming;  // Σ w m v′⊗v′ = Σ w m v⊗v − M v̄⊗v̄
+      for (int c = 0; c < 6; ++c) streaming[c] = second_moment_[b][c] - mass_[b] * mm[c];
+      u(i, k) = std::sqrt(std::max(streaming[0] + streaming[3] + streaming[5], 0.0) / (3.0 * mass_[b]));
+      for (int c = 0; c < 6; ++c) {
+        double contact = needs_.stress ? contact_[b][c] : 0.0;
+        sigma[c](i, k) = -(streaming[c] + contact) / (S * V);
       }
     }
   }
-  if (needs_.q6) {
-    io::SectionMap q6 = map(), q6_local = map(), excluded = map(), floor_q6 = map(), floor_local = map();
-    for (std::size_t i = 0; i < ny; ++i) {
-      for (std::size_t k = 0; k < nz; ++k) {
-        std::size_t b = index(i, k);
-        double counted = with_neighbours_[b] + without_neighbours_[b];
-        if (counted > 0.0) excluded(i, k) = without_neighbours_[b] / counted;
-        double Sq = psi_samples_[b];
-        if (Sq == 0.0) continue;
-        q6(i, k) = std::abs(psi_sum_[b] / Sq);
-        q6_local(i, k) = psi_abs_sum_[b] / Sq;
-        // Random-phase floors: the mean modulus of a sum of many independent random phasors with
-        // E|Z|² = σ² is √(πσ²/4) (Rayleigh). For q6_local σ² is the random-bond variance of Ψ
-        // (add_order); for the coherent q6, σ² = ⟨|Ψ|²⟩/S over the set's S samples.
-        floor_local(i, k) = std::sqrt(0.25 * kPi * psi_random_variance_[b] / Sq);
-        floor_q6(i, k) = std::sqrt(0.25 * kPi * (psi_abs2_sum_[b] / Sq) / Sq);
+  f["u_rms"] = u;
+  return sigma;
+}
+
+// P = −tr σ / 3, |τ| = √(½ τ:τ) with τ = −σ − Pδ, μ = |τ| / P, I = |γ̇| d / √(P/ρp), and σ itself.
+void CrossSectionAccumulator::finish_stress(const std::array<io::SectionMap, 6>& sigma,
+                                            std::map<std::string, io::SectionMap>& f) const {
+  const std::size_t ny = grid_.ny, nz = grid_.nz;
+  const io::SectionMap& shear_rate = f.at("shear_rate");
+  io::SectionMap P = empty_map(), tau_abs = empty_map(), mu = empty_map(), shear_stress = empty_map(), I = empty_map();
+  for (std::size_t i = 0; i < ny; ++i) {
+    for (std::size_t k = 0; k < nz; ++k) {
+      double sxx = sigma[0](i, k), sxy = sigma[1](i, k), sxz = sigma[2](i, k);
+      double syy = sigma[3](i, k), syz = sigma[4](i, k), szz = sigma[5](i, k);
+      double p = -(sxx + syy + szz) / 3.0;
+      // τ = −σ − Pδ; |τ| = √(½ τ:τ)
+      double txx = -sxx - p, tyy = -syy - p, tzz = -szz - p;
+      double tt = txx * txx + tyy * tyy + tzz * tzz + 2.0 * (sxy * sxy + sxz * sxz + syz * syz);
+      P(i, k) = p;
+      tau_abs(i, k) = std::sqrt(0.5 * tt);
+      shear_stress(i, k) = sxy;  // σxy: carried across a y-plane, positive for downslope flow
+      if (p > 0.0) {
+        mu(i, k) = tau_abs(i, k) / p;
+        I(i, k) = std::abs(shear_rate(i, k)) * options_.diameter / std::sqrt(p / io::kParticleDensity);
       }
     }
-    f["q6"] = q6;
-    f["q6_local"] = q6_local;
-    f["q6_excluded_fraction"] = excluded;
-    f["q6_noise_floor"] = floor_q6;
-    f["q6_local_noise_floor"] = floor_local;
   }
-  if (needs_.fine) {
-    io::SectionMap n(grid_.n_fine, nz);
-    for (std::size_t i = 0; i < grid_.n_fine; ++i)
-      for (std::size_t k = 0; k < nz; ++k)
-        n(i, k) = fine_counts_[i * nz + k] / (S * grid_.length * grid_.fine_dy * grid_.dz);
-    out.fine_number_density = n;
+  f["pressure"] = P;
+  f["shear_stress"] = shear_stress;
+  f["mu"] = mu;
+  f["inertial_number"] = I;
+  for (int c = 0; c < 6; ++c) f[kStressNames[c]] = sigma[c];
+}
+
+// The sidewalls' tractions per y bin: the wall forces over S samples of the wall strip Lx Δy.
+std::map<std::string, io::SectionMap> CrossSectionAccumulator::finish_wall_tractions() const {
+  const std::size_t ny = grid_.ny;
+  const double S = double(samples_);
+  io::SectionMap shear(ny, 2), normal(ny, 2);
+  const double area = S * grid_.length * grid_.dy;  // S samples of the wall strip Lx Δy
+  for (std::size_t i = 0; i < ny; ++i)
+    for (int side = 0; side < 2; ++side) {
+      shear(i, side) = wall_[i][2 * side] / area;
+      normal(i, side) = wall_[i][2 * side + 1] / area;
+    }
+  return {{"shear_stress", shear}, {"normal_stress", normal}};
+}
+
+// The coherent q6 = |ΣΨ| / S and local q6 = Σ|Ψ| / S, the fraction left out for want of in-layer
+// neighbours, and each estimator's random-phase floor.
+void CrossSectionAccumulator::finish_order(std::map<std::string, io::SectionMap>& f) const {
+  const std::size_t ny = grid_.ny, nz = grid_.nz;
+  io::SectionMap q6 = empty_map(), q6_local = empty_map(), excluded = empty_map(), floor_q6 = empty_map(),
+                 floor_local = empty_map();
+  for (std::size_t i = 0; i < ny; ++i) {
+    for (std::size_t k = 0; k < nz; ++k) {
+      std::size_t b = index(i, k);
+      double counted = with_neighbours_[b] + without_neighbours_[b];
+      if (counted > 0.0) excluded(i, k) = without_neighbours_[b] / counted;
+      double Sq = psi_samples_[b];
+      if (Sq == 0.0) continue;
+      q6(i, k) = std::abs(psi_sum_[b] / Sq);
+      q6_local(i, k) = psi_abs_sum_[b] / Sq;
+      // Random-phase floors: the mean modulus of a sum of many independent random phasors with
+      // E|Z|² = σ² is √(πσ²/4) (Rayleigh). For q6_local σ² is the random-bond variance of Ψ
+      // (add_order); for the coherent q6, σ² = ⟨|Ψ|²⟩/S over the set's S samples.
+      floor_local(i, k) = std::sqrt(0.25 * kPi * psi_random_variance_[b] / Sq);
+      floor_q6(i, k) = std::sqrt(0.25 * kPi * (psi_abs2_sum_[b] / Sq) / Sq);
+    }
   }
-  // Keep the requested fields and the diagnostics of the requested q6 estimators only.
+  f["q6"] = q6;
+  f["q6_local"] = q6_local;
+  f["q6_excluded_fraction"] = excluded;
+  f["q6_noise_floor"] = floor_q6;
+  f["q6_local_noise_floor"] = floor_local;
+}
+
+// Particles per unit volume in the fine y bins.
+io::SectionMap CrossSectionAccumulator::finish_fine_number_density() const {
+  const std::size_t nz = grid_.nz;
+  const double S = double(samples_);
+  io::SectionMap n(grid_.n_fine, nz);
+  for (std::size_t i = 0; i < grid_.n_fine; ++i)
+    for (std::size_t k = 0; k < nz; ++k)
+      n(i, k) = fine_counts_[i * nz + k] / (S * grid_.length * grid_.fine_dy * grid_.dz);
+  return n;
+}
+
+// Keeps the requested fields and the diagnostics of the requested q6 estimators only.
+void CrossSectionAccumulator::keep_requested_fields(std::map<std::string, io::SectionMap>& f) const {
   for (auto it = f.begin(); it != f.end();) {
     bool diagnostic = it->first.rfind("q6_", 0) == 0 && needs_.q6;
     it = (options_.fields.count(it->first) || diagnostic) ? std::next(it) : f.erase(it);
   }
-  return out;
 }
 
 // The accumulator's sums as flat arrays by name (vectors of structs flattened row by row).

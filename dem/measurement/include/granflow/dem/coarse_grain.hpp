@@ -17,6 +17,7 @@
 // themselves, per y bin of their contact points (columns: the wall at z = −Lz/2, at z = +Lz/2):
 //   τw = −Σ_c f_c,x / (S Lx Δy)   (the wall's resistance to downslope flow: positive),
 //   σw = Σ_c |f_c,z| / (S Lx Δy)  (the normal stress on the wall), with f_c the force on the particle.
+#include <array>
 #include <complex>
 #include <map>
 #include <set>
@@ -84,6 +85,17 @@ class CrossSectionAccumulator {
   void add_particles(const MeasurementFrame& frame);
   void add_contacts(const MeasurementFrame& frame);
   void add_order(const MeasurementFrame& frame);
+
+  // The steps of finish(), each adding its fields of the set.
+  io::SectionMap empty_map() const;  // NaN in every bin
+  void finish_density_and_velocity(std::map<std::string, io::SectionMap>& f) const;
+  void finish_shear_rate(std::map<std::string, io::SectionMap>& f) const;
+  std::array<io::SectionMap, 6> finish_fluctuations(std::map<std::string, io::SectionMap>& f) const;
+  void finish_stress(const std::array<io::SectionMap, 6>& sigma, std::map<std::string, io::SectionMap>& f) const;
+  std::map<std::string, io::SectionMap> finish_wall_tractions() const;
+  void finish_order(std::map<std::string, io::SectionMap>& f) const;
+  io::SectionMap finish_fine_number_density() const;
+  void keep_requested_fields(std::map<std::string, io::SectionMap>& f) const;
 
   // Calls visit(name, data, rows, columns) for every running sum (save and load).
   template <class Self, class Visit>
