@@ -102,7 +102,7 @@ std::string summary_table(const std::vector<NamedValidation>& in_sample, const s
                    "|---|---|---|---|---|---|\n";
   auto rows = [&](const char* set, const std::vector<NamedValidation>& v, const std::vector<const io::Profiles*>& p) {
     for (std::size_t r = 0; r < v.size(); ++r) {
-      if (p[r]->measurement_notes.at("steady_state") != "reached") continue;  // a transient is not a test
+      if (p[r]->steady_state != io::SteadyState::reached) continue;  // a transient is not a test
       char line[256];
       const auto& rep = v[r].run.report;
       if (!v[r].run.failure.empty())
@@ -140,7 +140,7 @@ void run_demo(const DemoOptions& options) {
       std::fprintf(f, "  %s: N = %lld, beta = %g, mu_pw = %g, %lld sets of %g, steady state %s\n",
                    fs::path(shipped.training.paths[r]).filename().c_str(), static_cast<long long>(p.scene.particles.count),
                    p.scene.channel.inclination_deg, p.scene.channel.wall_friction, static_cast<long long>(p.scene.run.sets),
-                   p.scene.run.set_time, p.measurement_notes.at("steady_state").c_str());
+                   p.scene.run.set_time, io::steady_state_text(p.steady_state.value()).c_str());
     }
   });
 

@@ -76,7 +76,7 @@ ProfilesFit fit_steady_profiles(const std::vector<const io::Profiles*>& profiles
   TrainingData data;
   data.measure = measure;
   for (std::size_t r = 0; r < profiles.size(); ++r)
-    if (profiles[r]->measurement_notes.at("steady_state") == "reached") add_profiles(data, *profiles[r], sources[r]);
+    if (profiles[r]->steady_state == io::SteadyState::reached) add_profiles(data, *profiles[r], sources[r]);
   ProfilesFit fit;
   fit.selection = fitting::select_bins(data.bins, settings.rules);
   fit.result = fit_rheology_file(fit.selection, data, settings);

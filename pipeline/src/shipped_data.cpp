@@ -35,7 +35,7 @@ ShippedData read_shipped_data(const fs::path& data_folder) {
   data.held_out = read_profiles_in(data_folder / "profiles/validation");
   for (const ProfilesSet* set : {&data.training, &data.held_out})
     for (std::size_t r = 0; r < set->profiles.size(); ++r)
-      if (set->profiles[r].measurement_notes.at("steady_state") == "reached")
+      if (set->profiles[r].steady_state == io::SteadyState::reached)
         data.steady.push_back(&set->profiles[r]), data.steady_paths.push_back(set->paths[r]);
   return data;
 }
