@@ -2,8 +2,8 @@
 // kn 2e5, kt/kn 2/7, e 0.88, μp 0.5, dt 1e-4): particle-steps per second with 1 and 2 threads,
 // N = 3000 and N = 9000, on a dense flowing state.
 //
-// The states: LAMMPS data files written from lammps-reference's flowing restarts (2 time units
-// after the tilt), so both engines time the same state and the same steps:
+// The states: LAMMPS data files written from LAMMPS's own flowing restarts of the reference
+// scene (2 time units after the tilt; docs/lammps.md), so both engines time the same state and the same steps:
 //   printf 'read_restart flow_3000_0.0001.restart\nwrite_data flow_3000.data\n' | lmp
 // Without them (or with --own), granflow makes its own: build the scene from seed 1, settle it
 // untilted, tilt to 28° and flow 2 time units (cached as a checkpoint in the working folder).

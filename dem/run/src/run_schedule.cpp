@@ -95,7 +95,7 @@ io::Profiles combine(const io::Scene& scene, DemEngine& engine, const RunRecord&
   io::Profiles p = combine_sets(*run.grid, run.sets);
   p.scene = scene;
   p.provenance = options.provenance;
-  p.provenance.wall_time_seconds = run.state.wall_seconds + seconds_since(options.started);  // NaN: earlier sessions unknown
+  p.provenance.wall_time_seconds = run.state.wall_seconds + seconds_since(options.started);  // NaN: earlier invocations unknown
   p.provenance.particle_steps_per_second = run.state.measure_wall_seconds > 0
                                                ? run.state.measure_particle_steps / run.state.measure_wall_seconds
                                                : 0.0;

@@ -30,7 +30,7 @@
 //   base spheres    pairs with the particle rate, but LAMMPS's m_eff = m_i m_b/(m_i + m_b) with
 //                   the base mass m_b = (1 + √2) m: then γn m_eff = a_n √(kn m) at m_i = m, the
 //                   native infinite-mass partner (a frozen base, LAMMPS's m_eff = m_i, would damp
-//                   √2 times more: e = 0.84 instead of 0.88; lammps-reference/in.restitution).
+//                   √2 times more: e = 0.84 instead of 0.88; docs/lammps.md "Mapping the contact law").
 //   γt = gamma_t_over_gamma_n · γn in each case.
 // What stays different: with polydispersity p, m_eff spans m_eff(1 ± 3p), so LAMMPS's damping of
 // other pairs is off by a factor up to (1 ± 3p)^(1/2) (e within ±1 % for p = 0.05); LAMMPS's

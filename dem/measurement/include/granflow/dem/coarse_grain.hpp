@@ -1,5 +1,5 @@
 #pragma once
-// Coarse graining of DEM samples into cross-section profiles (DESIGN.md "Measurements").
+// Coarse graining of DEM samples into cross-section profiles (docs/physics.md "Measurements (coarse graining)").
 // Bins span the whole periodic length Lx, bin_dy in y (from the base top y = 0 up) and bin_dz in z
 // (from wall to wall). Within one averaging set every sample adds to per-bin sums; at the end of
 // the set the sums become fields, and the sets' fields become the mean and standard deviation of

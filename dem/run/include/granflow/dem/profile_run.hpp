@@ -69,7 +69,7 @@ struct RunStatus {
   double flow_velocity_window_ago = NAN;  // one steady_window earlier (NaN: history shorter)
   double flow_velocity_drift = NAN, kinetic_energy_drift = NAN;  // ∞: history shorter than the window
   double max_relative_drift = 0.0;  // the test passes at or below this
-  double wall_seconds = NAN;        // of all sessions so far (NaN: not recorded)
+  double wall_seconds = NAN;        // of all invocations so far, resumes included (NaN: not recorded)
   double measurement_start = NAN;   // measuring: when the first set began
   FlowHistory history;              // kinetic energy and mass-averaged vx from the tilt on
 };

@@ -37,7 +37,7 @@ struct RunRecord {
 struct ScheduleOptions {
   SteadyStateCriterion steady;  // thresholds; the window is the scene's run.steady_window
   io::Provenance provenance;    // version and command line of the run
-  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();  // this session's start
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();  // this invocation's start
 };
 
 io::Profiles run_schedule(const io::Scene& scene, DemEngine& engine, RunRecord& run, const ScheduleOptions& options);

@@ -31,7 +31,7 @@ struct RunState {
   MeasurementSetup setup;           // measuring: bins and q6 cut-off
   double measure_wall_seconds = 0.0;   // wall time inside the averaging windows
   double measure_particle_steps = 0.0;
-  double wall_seconds = 0.0;           // of all sessions before this one (NaN: not recorded)
+  double wall_seconds = 0.0;           // of all invocations before this one (NaN: not recorded)
 
   RunLabels labels() const;
   // The state of a checkpoint's labels; throws naming `path` when one is missing.
