@@ -6,6 +6,8 @@ add_library(granflow_fitting
   src/friction_measure.cpp
   src/initial_guess.cpp
   src/model_check.cpp
+  src/normal_equations_residuals.cpp
+  src/parameter_covariance.cpp
   src/profile_data.cpp
   src/rheology_file.cpp
   src/rheology_fit.cpp

@@ -25,12 +25,12 @@ std::vector<WeightedPoint> scan_subset(const std::vector<WeightedPoint>& points)
   return subset;
 }
 
-// Weighted least squares of value ≈ c0 + c1 f(I).
+// Weighted least squares of value ≈ c0 + c1 f(point).
 template <class F>
 LinearFit linear_fit(const std::vector<WeightedPoint>& points, F f) {
   double s = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
   for (const WeightedPoint& p : points) {
-    const double w = 1.0 / (p.sigma * p.sigma), x = f(p.I), y = p.value;
+    const double w = p.weight * p.weight, x = f(p), y = p.value;
     s += w, sx += w * x, sy += w * y, sxx += w * x * x, sxy += w * x * y, syy += w * y * y;
   }
   const double det = s * sxx - sx * sx;
@@ -59,7 +59,7 @@ std::array<double, 3> friction_initial_guess(const std::vector<WeightedPoint>& a
   const int n = std::max(2, static_cast<int>(std::ceil((log_end - log_start) / std::log(10.0) * 12)));
   for (int k = 0; k <= n; ++k) {
     const double I0 = std::exp(log_start + (log_end - log_start) * k / n);
-    LinearFit f = linear_fit(points, [I0](double I) { return I / (I + I0); });  // μ = μs + Δ w
+    LinearFit f = linear_fit(points, [I0](const WeightedPoint& p) { return p.I / (p.I + I0); });  // μ = μs + Δ w
     if (f.cost < best_cost) best_cost = f.cost, best = {f.c0, f.c1, I0};
   }
   const double inf = std::numeric_limits<double>::infinity();
@@ -69,11 +69,10 @@ std::array<double, 3> friction_initial_guess(const std::vector<WeightedPoint>& a
 std::array<double, 3> volume_fraction_initial_guess(const std::vector<WeightedPoint>& points) {
   std::array<double, 3> best{0.0, 0.0, 1.0};
   double best_cost = std::numeric_limits<double>::infinity();
-  std::vector<WeightedPoint> log_points = scan_subset(points);  // I replaced by log I: I^b = exp(b log I)
-  for (WeightedPoint& p : log_points) p.I = std::log(p.I);
+  const std::vector<WeightedPoint> subset = scan_subset(points);
   for (int k = 1; k <= 60; ++k) {
     const double b = 0.05 * k;  // b in (0, 3]
-    LinearFit f = linear_fit(log_points, [b](double log_I) { return std::exp(b * log_I); });  // φ = φmax − a I^b
+    LinearFit f = linear_fit(subset, [b](const WeightedPoint& p) { return std::exp(b * p.log_I); });  // φ = φmax − a I^b
     if (f.cost < best_cost) best_cost = f.cost, best = {f.c0, -f.c1, b};
   }
   const double inf = std::numeric_limits<double>::infinity();

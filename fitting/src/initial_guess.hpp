@@ -8,13 +8,9 @@
 #include <array>
 #include <vector>
 
-namespace granflow::fitting {
+#include "weighted_point.hpp"
 
-struct WeightedPoint {
-  double I;      // inertial number
-  double value;  // measured μ or φ
-  double sigma;  // max(std, floor), or 1 without std
-};
+namespace granflow::fitting {
 
 // (μs, Δ, I0) and (φmax, a, b), inside the bounds of rheology_fit.hpp.
 std::array<double, 3> friction_initial_guess(const std::vector<WeightedPoint>& points);

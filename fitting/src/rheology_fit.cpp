@@ -11,6 +11,10 @@
 
 #include "granflow/io/error.hpp"
 #include "initial_guess.hpp"
+#include "law_residuals.hpp"
+#include "normal_equations_residuals.hpp"
+#include "parameter_covariance.hpp"
+#include "point_residual.hpp"
 
 namespace granflow::fitting {
 namespace {
@@ -25,41 +29,13 @@ int theta_index(Parameter p) { return static_cast<int>(p); }
 
 bool is_friction_parameter(int k) { return k < kPhiMax; }
 
-// Ceres' autodiff keeps up to 56 residual Jets of size 3 on the stack; larger blocks allocate.
-constexpr int kResidualsPerBlock = 48;
-
-// μ residuals of a run of bins: r_i = (μ_i − μ(I_i; μs, μs + Δ, I0)) / s_i.
-struct FrictionResiduals {
-  const WeightedPoint* points;
-  int count;
-  template <class T>
-  bool operator()(const T* mu_s, const T* delta, const T* I0, T* r) const {
-    const T mu_m = mu_s[0] + delta[0];
-    for (int i = 0; i < count; ++i)
-      r[i] = (points[i].value - friction_coefficient(points[i].I, mu_s[0], mu_m, I0[0])) / points[i].sigma;
-    return true;
-  }
-};
-
-// φ residuals of a run of bins: r_i = (φ_i − (φmax − a I_i^b)) / s_i.
-struct VolumeFractionResiduals {
-  const WeightedPoint* points;
-  int count;
-  template <class T>
-  bool operator()(const T* phi_max, const T* a, const T* b, T* r) const {
-    for (int i = 0; i < count; ++i)
-      r[i] = (points[i].value - volume_fraction(points[i].I, phi_max[0], a[0], b[0])) / points[i].sigma;
-    return true;
-  }
-};
-
 std::string number(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
 }
 
-// Weighted points of one law; s = max(std, floor), or 1 if no bin has a std.
+// Weighted points of one law: weights 1/s, s = max(std, floor), or 1 if no bin has a std.
 std::vector<WeightedPoint> weighted_points(const FitGroup& group, double FitBin::*value,
                                            std::optional<double> FitBin::*spread, double floor, const char* law) {
   std::size_t with_std = 0;
@@ -70,7 +46,7 @@ std::vector<WeightedPoint> weighted_points(const FitGroup& group, double FitBin:
   std::vector<WeightedPoint> points;
   points.reserve(group.bins.size());
   for (const FitBin& b : group.bins)
-    points.push_back({b.I, b.*value, with_std ? std::max(*(b.*spread), floor) : 1.0});
+    points.push_back({b.I, std::log(b.I), b.*value, with_std ? 1.0 / std::max(*(b.*spread), floor) : 1.0});
   return points;
 }
 
@@ -148,16 +124,14 @@ class JointFit {
       if (!std::isfinite(*ptr)) throw Error(names + ": the fit produced a non-finite parameter", ErrorKind::no_solution);
   }
 
-  // Parameters on a bound are held fixed for the covariance.
+  // Parameters on a bound are held fixed for the covariance: the others are the free blocks.
   void hold_bound_parameters() {
     on_bound_.assign(unique_blocks_.size(), false);
     for (std::size_t u = 0; u < unique_blocks_.size(); ++u) {
       const Bounds bounds = theta_bounds(unique_theta_[u]);
       const double v = *unique_blocks_[u];
       on_bound_[u] = v <= bounds.lower * (1 + 1e-6) || v >= bounds.upper - 1e-6 * kBoundMargin;
-      if (on_bound_[u]) {
-        problem_.SetParameterBlockConstant(unique_blocks_[u]);
-      } else {
+      if (!on_bound_[u]) {
         free_blocks_.push_back(unique_blocks_[u]);
         (is_friction_parameter(unique_theta_[u]) ? free_mu_ : free_phi_) += 1;
       }
@@ -173,17 +147,11 @@ class JointFit {
     chi2_phi_ = law_chi_square(phi_blocks_, free_phi_, n_total);
   }
 
+  // C_θ = (JᵀJ)⁻¹ of the free blocks from the whitened Jacobian at the minimum; none if J is
+  // rank deficient.
   void compute_covariance() {
-    ceres::Covariance::Options covariance_options;
-    // SuiteSparseQR of the whitened Jacobian: C = (JᵀJ)⁻¹ = R⁻¹R⁻ᵀ; a numerically rank-deficient J
-    // (a parameter the data do not determine) makes Compute fail rather than return garbage.
-    // (DENSE_SVD gives the same C; it made a 5000-bin fit 2.4 times slower.)
-    covariance_options.algorithm_type = ceres::SPARSE_QR;
-    ceres::Covariance covariance(covariance_options);
-    const std::size_t m = free_blocks_.size();
-    C_.resize(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-    covariance_ok_ = m > 0 && covariance.Compute(free_blocks_, &problem_) &&
-                     covariance.GetCovarianceMatrix(free_blocks_, C_.data());
+    if (free_blocks_.empty()) return;
+    if (std::optional<Eigen::MatrixXd> C = parameter_covariance(whitened_jacobian())) C_ = std::move(*C);
   }
 
   StateFit state_fit(std::size_t g) const {
@@ -243,24 +211,71 @@ class JointFit {
     }
   }
 
-  // Residual blocks of kResidualsPerBlock bins (their Jets stay on the stack in Ceres' autodiff);
-  // with a robust loss every residual is its own block, as the loss acts on a block's squared norm.
+  // Without a robust loss, one block per group and law carrying all its bins through their
+  // normal equations; with one, every bin is its own block, as the loss acts on a block's squared
+  // norm.
   void add_residual_blocks() {
     for (std::size_t g = 0; g < groups_.size(); ++g) {
-      const int n = static_cast<int>(mu_points_[g].size());
-      for (int start = 0; start < n;) {
-        const int run = loss_ ? 1 : std::min(kResidualsPerBlock, n - start);
-        using Mu = ceres::AutoDiffCostFunction<FrictionResiduals, ceres::DYNAMIC, 1, 1, 1>;
-        using Phi = ceres::AutoDiffCostFunction<VolumeFractionResiduals, ceres::DYNAMIC, 1, 1, 1>;
-        mu_blocks_.push_back(problem_.AddResidualBlock(
-            new Mu(new FrictionResiduals{mu_points_[g].data() + start, run}, run), loss_.get(), block_[g][kMuS],
-            block_[g][kDelta], block_[g][kI0]));
+      const std::array<double*, kThetaSize>& t = block_[g];
+      const std::vector<WeightedPoint>& mu = mu_points_[g];
+      const std::vector<WeightedPoint>& phi = phi_points_[g];
+      if (!loss_) {
+        const int n = static_cast<int>(mu.size());
+        mu_blocks_.push_back(problem_.AddResidualBlock(new NormalEquationsResiduals<FrictionLaw>(mu.data(), n),
+                                                       nullptr, t[kMuS], t[kDelta], t[kI0]));
         phi_blocks_.push_back(problem_.AddResidualBlock(
-            new Phi(new VolumeFractionResiduals{phi_points_[g].data() + start, run}, run), loss_.get(),
-            block_[g][kPhiMax], block_[g][kA], block_[g][kB]));
-        start += run;
+            new NormalEquationsResiduals<VolumeFractionLaw>(phi.data(), n), nullptr, t[kPhiMax], t[kA], t[kB]));
+        continue;
+      }
+      for (std::size_t i = 0; i < mu.size(); ++i) {
+        mu_blocks_.push_back(problem_.AddResidualBlock(new PointResidual<FrictionLaw>(mu[i]), loss_.get(), t[kMuS],
+                                                       t[kDelta], t[kI0]));
+        phi_blocks_.push_back(problem_.AddResidualBlock(new PointResidual<VolumeFractionLaw>(phi[i]), loss_.get(),
+                                                        t[kPhiMax], t[kA], t[kB]));
       }
     }
+  }
+
+  // The whitened Jacobian of the free blocks, one row per bin and law: the laws' gradients, or
+  // with a robust loss Ceres' Jacobian of the one-bin blocks with the loss's correction (as in
+  // its iterations).
+  Eigen::MatrixXd whitened_jacobian() {
+    const auto m = static_cast<Eigen::Index>(free_blocks_.size());
+    if (loss_) {
+      ceres::Problem::EvaluateOptions evaluate;
+      evaluate.parameter_blocks = free_blocks_;
+      ceres::CRSMatrix crs;
+      problem_.Evaluate(evaluate, nullptr, nullptr, nullptr, &crs);
+      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, m);
+      for (std::size_t row = 0; row + 1 < crs.rows.size(); ++row)
+        for (auto k = static_cast<std::size_t>(crs.rows[row]); k < static_cast<std::size_t>(crs.rows[row + 1]); ++k)
+          J(static_cast<Eigen::Index>(row), crs.cols[k]) = crs.values[k];
+      return J;
+    }
+    Eigen::Index rows = 0;
+    for (const std::vector<WeightedPoint>& points : mu_points_) rows += 2 * static_cast<Eigen::Index>(points.size());
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, m);
+    Eigen::Index row = 0;
+    auto law_rows = [&](auto law, const std::vector<WeightedPoint>& points, const double* const* blocks) {
+      std::array<Eigen::Index, 3> column;  // of each θ of the law in J, −1 if held on its bound
+      for (std::size_t k = 0; k < 3; ++k) {
+        auto f = std::find(free_blocks_.begin(), free_blocks_.end(), blocks[k]);
+        column[k] = f == free_blocks_.end() ? -1 : static_cast<Eigen::Index>(f - free_blocks_.begin());
+      }
+      const double theta[3] = {*blocks[0], *blocks[1], *blocks[2]};
+      for (const WeightedPoint& p : points) {
+        double d[3];
+        decltype(law)::residual(p, theta, d);
+        for (std::size_t k = 0; k < 3; ++k)
+          if (column[k] >= 0) J(row, column[k]) = d[k];
+        ++row;
+      }
+    };
+    for (std::size_t g = 0; g < groups_.size(); ++g) {
+      law_rows(FrictionLaw{}, mu_points_[g], &block_[g][kMuS]);
+      law_rows(VolumeFractionLaw{}, phi_points_[g], &block_[g][kPhiMax]);
+    }
+    return J;
   }
 
   // Each distinct parameter block once, with its bounds.
@@ -295,7 +310,8 @@ class JointFit {
       const double dmu = mu_points_[g][i].value - friction_coefficient(mu_points_[g][i].I, q.mu_s, q.mu_m, q.I0);
       const double dphi = phi_points_[g][i].value - volume_fraction(phi_points_[g][i].I, q.phi_max, q.a, q.b);
       mu2 += dmu * dmu, phi2 += dphi * dphi;
-      w2 += std::pow(dmu / mu_points_[g][i].sigma, 2) + std::pow(dphi / phi_points_[g][i].sigma, 2);
+      const double wmu = dmu * mu_points_[g][i].weight, wphi = dphi * phi_points_[g][i].weight;
+      w2 += wmu * wmu + wphi * wphi;
     }
     const double n = static_cast<double>(bins);
     fit.rms = std::sqrt(w2 / (2 * n)), fit.rms_mu = std::sqrt(mu2 / n), fit.rms_phi = std::sqrt(phi2 / n);
@@ -313,15 +329,15 @@ class JointFit {
       index[static_cast<std::size_t>(k)] = f == free_blocks_.end() ? -1 : static_cast<int>(f - free_blocks_.begin());
       if (on_bound_[u]) fit.at_bound.push_back(bound_parameter(k));
     }
-    fit.covariance_available = covariance_ok_;
+    const bool covariance_ok = C_.size() > 0;
+    fit.covariance_available = covariance_ok;
     fit.covariance.setConstant(kNaN);
     fit.correlation.setConstant(kNaN);
     fit.standard_error.fill(kNaN);
-    if (!covariance_ok_) {
+    if (!covariance_ok) {
       fit.covariance_note = free_blocks_.empty()
                                 ? "every parameter is on a bound"
-                                : "ceres::Covariance failed: the Jacobian is rank deficient (a parameter is not "
-                                  "determined by the data)";
+                                : "the Jacobian is rank deficient (a parameter is not determined by the data)";
       return;
     }
     Eigen::Matrix<double, 6, 6> C_theta = Eigen::Matrix<double, 6, 6>::Zero();
@@ -365,11 +381,10 @@ class JointFit {
   std::vector<double*> unique_blocks_;
   std::vector<int> unique_theta_;  // θ index of each unique block
   std::vector<bool> on_bound_;
-  std::vector<const double*> free_blocks_;
+  std::vector<double*> free_blocks_;
   int free_mu_ = 0, free_phi_ = 0;
   double chi2_mu_ = kNaN, chi2_phi_ = kNaN;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C_;
-  bool covariance_ok_ = false;
+  Eigen::MatrixXd C_;  // of the free blocks; empty when unavailable
 };
 
 std::vector<StateFit> fit_together(const std::vector<const FitGroup*>& groups, const FitOptions& options) {

@@ -1,6 +1,8 @@
 #pragma once
 // Weighted least-squares fits of μ(I) and φ(I) (rheology.hpp) to the bins of one or more states,
-// with Ceres (Levenberg–Marquardt, autodiff through the templated laws).
+// with Ceres (Levenberg–Marquardt, dense normal Cholesky; the laws' derivatives written out,
+// fitting/src/law_residuals.hpp; without a robust loss each state's law is one residual block
+// carrying its normal equations, fitting/src/normal_equations_residuals.hpp).
 //
 // Residuals, whitened by the bin's standard deviation with a floor, s = max(std, floor):
 //   r_μ,i = (μ_i − μ(I_i)) / s_μ,i,   r_φ,i = (φ_i − φ(I_i)) / s_φ,i.
@@ -11,7 +13,8 @@
 // bound. A parameter that ends on its bound is reported in at_bound, held fixed for the
 // covariance, and has no standard error.
 //
-// Covariance: ceres::Covariance of θ from the whitened Jacobian, C_θ = (JᵀJ)⁻¹, mapped to
+// Covariance: C_θ = (JᵀJ)⁻¹ of θ from the whitened Jacobian at the minimum by pivoted QR of J, none
+// if J is rank deficient (fitting/src/parameter_covariance.hpp), mapped to
 // p = (μs, μm, I0, φmax, a, b) by the linear map μm = μs + Δ: C_p = T C_θ Tᵀ. By default
 // (CovarianceScaling::reduced_chi_square) the block of the μ parameters is multiplied by the
 // reduced chi-square χ²_ν = Σ r_μ² / (n_μ − p_μ) of the μ residuals, and the φ block by that of
@@ -93,9 +96,9 @@ struct StateFit {
 // and an Error (no_solution) if Ceres does not report convergence.
 std::vector<StateFit> fit_rheology(const std::vector<FitGroup>& groups, const FitOptions& options);
 
-// Ceres reports some failures (a rank-deficient covariance) through glog on stderr, while the fit
-// reports them itself (StateFit::covariance_note). A command-line program calls this once so that
-// its output stays its own lines; it sets glog's process-wide minimum level to FATAL.
+// Ceres logs some conditions through glog on stderr, while the fit reports what matters itself
+// (errors, StateFit::covariance_note). A command-line program calls this once so that its output
+// stays its own lines; it sets glog's process-wide minimum level to FATAL.
 void quiet_solver_logging();
 
 // The rheology file of a disordered and an ordered fit.
