@@ -39,6 +39,7 @@ BinSelection select_bins(const FitData& bins, const SelectionRules& rules) {
   validate(rules);
   BinSelection s;
   s.total = bins.size();
+  s.flowing.reserve(bins.size());
   RuleCount empty{"undefined: NaN in I, mu, phi, q6, mu_std or phi_std", 0};
   RuleCount still{"not flowing: I < " + number(rules.I_floor), 0};
   RuleCount base{"near the base: centre less than " + number(rules.base_exclusion) + " above y = 0", 0};

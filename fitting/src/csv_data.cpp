@@ -1,8 +1,10 @@
 #include "granflow/fitting/csv_data.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <fstream>
-#include <sstream>
+#include <iterator>
 #include <string_view>
 
 #include "granflow/io/error.hpp"
@@ -26,13 +28,15 @@ std::string_view trim(std::string_view s) {
   return s.substr(first, s.find_last_not_of(blanks) - first + 1);
 }
 
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t start = 0;
+// The fields of a line, trimmed, into fields (as many as fit); returns how many the line has.
+std::size_t split(std::string_view line, std::string_view* fields, std::size_t capacity) {
+  std::size_t count = 0, start = 0;
   while (true) {
-    std::size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) return fields;
+    const std::size_t comma = line.find(',', start);
+    const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
+    if (count < capacity) fields[count] = trim(line.substr(start, end - start));
+    ++count;
+    if (comma == std::string_view::npos) return count;
     start = comma + 1;
   }
 }
@@ -42,18 +46,43 @@ bool skipped(std::string_view line) {
   return t.empty() || t.front() == '#';
 }
 
+// The lines of a text, without their '\n', one at a time.
+class Lines {
+ public:
+  explicit Lines(std::string_view text) : rest_(text) {}
+  bool next(std::string_view& line) {
+    if (done_) return false;
+    const std::size_t end = rest_.find('\n');
+    if (end == std::string_view::npos) {
+      line = rest_, done_ = true;
+      return !line.empty();
+    }
+    line = rest_.substr(0, end);
+    rest_.remove_prefix(end + 1);
+    return true;
+  }
+
+ private:
+  std::string_view rest_;
+  bool done_ = false;
+};
+
 }  // namespace
 
 FitData parse_csv_data(const std::string& text, const std::string& source) {
-  std::istringstream in(text);
-  std::string line;
+  Lines lines(text);
+  std::string_view line;
   long line_number = 0;
   // Header: which of kColumns each field is.
   std::vector<const Column*> layout;
-  while (std::getline(in, line)) {
+  while (lines.next(line)) {
     ++line_number;
     if (skipped(line)) continue;
-    for (std::string_view name : split(line)) {
+    std::string_view names[std::size(kColumns) + 1];
+    // Seven names hold an unknown or a repeated one, the error below.
+    const std::size_t count = std::min(split(line, names, std::size(names)), std::size(names));
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::string_view name = names[k];
       const Column* found = nullptr;
       for (const Column& c : kColumns)
         if (name == c.name) found = &c;
@@ -76,17 +105,22 @@ FitData parse_csv_data(const std::string& text, const std::string& source) {
   }
 
   FitData bins;
-  while (std::getline(in, line)) {
+  bins.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  std::string where = source + ":";  // "source:line", the origin of a bin
+  const std::size_t prefix = where.size();
+  std::string_view fields[std::size(kColumns)];
+  while (lines.next(line)) {
     ++line_number;
     if (skipped(line)) continue;
-    const std::string where = source + ":" + std::to_string(line_number);
-    std::vector<std::string_view> fields = split(line);
-    if (fields.size() != layout.size())
-      throw Error(where + ": " + std::to_string(fields.size()) + " values, the header has " + std::to_string(layout.size()));
-    FitBin bin;
-    for (std::size_t k = 0; k < fields.size(); ++k) {
+    where.resize(prefix);
+    where += std::to_string(line_number);
+    const std::size_t count = split(line, fields, layout.size());
+    if (count != layout.size())
+      throw Error(where + ": " + std::to_string(count) + " values, the header has " + std::to_string(layout.size()));
+    FitBin& bin = bins.emplace_back();
+    for (std::size_t k = 0; k < count; ++k) {
       const char* name = layout[k]->name;
-      std::string_view field = fields[k];
+      const std::string_view field = fields[k];
       double value = 0.0;
       auto [end, status] = std::from_chars(field.data(), field.data() + field.size(), value);
       if (field.empty() || status != std::errc() || end != field.data() + field.size())
@@ -97,18 +131,19 @@ FitData parse_csv_data(const std::string& text, const std::string& source) {
       else bin.*(layout[k]->spread) = value;
     }
     bin.origin = where;
-    bins.push_back(std::move(bin));
   }
   if (bins.empty()) throw Error(source + ": no data rows after the header");
   return bins;
 }
 
 FitData read_csv_data(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open CSV file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_csv_data(text.str(), path);
+  in.seekg(0, std::ios::end);
+  std::string text(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
+  in.seekg(0, std::ios::beg);
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  return parse_csv_data(text, path);
 }
 
 }  // namespace granflow::fitting

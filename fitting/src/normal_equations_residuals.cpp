@@ -10,12 +10,25 @@ namespace granflow::fitting {
 template <class Law>
 bool NormalEquationsResiduals<Law>::Evaluate(double const* const* parameters, double* residuals,
                                              double** jacobians) const {
-  const double theta[3] = {parameters[0][0], parameters[1][0], parameters[2][0]};
+  const std::array<double, 3> theta = {parameters[0][0], parameters[1][0], parameters[2][0]};
+  if (theta != theta_) compute(theta);
+  for (int row = 0; row < 4; ++row) residuals[row] = rho_[static_cast<std::size_t>(row)];
+  if (jacobians)
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!jacobians[k]) continue;
+      for (std::size_t row = 0; row < 3; ++row) jacobians[k][row] = R_[row][k];
+      jacobians[k][3] = 0.0;
+    }
+  return true;
+}
+
+template <class Law>
+void NormalEquationsResiduals<Law>::compute(const std::array<double, 3>& theta) const {
   // One pass: rᵀr, g = Jᵀr and the upper triangle of M = JᵀJ.
   double rr = 0.0, g0 = 0.0, g1 = 0.0, g2 = 0.0, m00 = 0.0, m01 = 0.0, m02 = 0.0, m11 = 0.0, m12 = 0.0, m22 = 0.0;
   for (int i = 0; i < count_; ++i) {
     double d[3];
-    const double r = Law::residual(points_[i], theta, d);
+    const double r = Law::residual(points_[i], theta.data(), d);
     rr += r * r;
     g0 += r * d[0], g1 += r * d[1], g2 += r * d[2];
     m00 += d[0] * d[0], m01 += d[0] * d[1], m02 += d[0] * d[2];
@@ -38,21 +51,16 @@ bool NormalEquationsResiduals<Law>::Evaluate(double const* const* parameters, do
   }
   const double rho1_squared = rho1.squaredNorm();
   if (rho1_squared > rr) rho1 *= std::sqrt(rr / rho1_squared);  // rounding only: keep |ρ|² = rᵀr
-  for (int k = 0; k < 3; ++k) residuals[k] = rho1(k);
-  residuals[3] = std::sqrt(std::max(0.0, rr - rho1.squaredNorm()));
+  for (int k = 0; k < 3; ++k) rho_[static_cast<std::size_t>(k)] = rho1(k);
+  rho_[3] = std::sqrt(std::max(0.0, rr - rho1.squaredNorm()));
 
-  if (jacobians) {
-    Eigen::Vector3d s_inverse;
-    for (int k = 0; k < 3; ++k) s_inverse(k) = s(k) > 0.0 ? 1.0 / s(k) : 0.0;
-    const Eigen::Matrix3d L_transpose = ldlt.matrixL().transpose();
-    const Eigen::Matrix3d R = root_D.asDiagonal() * L_transpose * P * s_inverse.asDiagonal();
-    for (int k = 0; k < 3; ++k) {
-      if (!jacobians[k]) continue;
-      for (int row = 0; row < 3; ++row) jacobians[k][row] = R(row, k);
-      jacobians[k][3] = 0.0;
-    }
-  }
-  return true;
+  Eigen::Vector3d s_inverse;
+  for (int k = 0; k < 3; ++k) s_inverse(k) = s(k) > 0.0 ? 1.0 / s(k) : 0.0;
+  const Eigen::Matrix3d L_transpose = ldlt.matrixL().transpose();
+  const Eigen::Matrix3d R = root_D.asDiagonal() * L_transpose * P * s_inverse.asDiagonal();
+  for (int row = 0; row < 3; ++row)
+    for (int k = 0; k < 3; ++k) R_[static_cast<std::size_t>(row)][static_cast<std::size_t>(k)] = R(row, k);
+  theta_ = theta;
 }
 
 template class NormalEquationsResiduals<FrictionLaw>;

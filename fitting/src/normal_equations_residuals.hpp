@@ -1,6 +1,9 @@
 #pragma once
 #include <ceres/sized_cost_function.h>
 
+#include <array>
+#include <cmath>
+
 #include "law_residuals.hpp"
 
 namespace granflow::fitting {
@@ -23,6 +26,11 @@ namespace granflow::fitting {
 // R is computed on the equilibrated matrix: with S = diag(M_kk^−½), S M S = Pᵀ L D Lᵀ P (pivoted
 // LDLᵀ, unit diagonal), R = D^½ Lᵀ P S⁻¹ and ρ₁ = D^−½ L⁻¹ P S g; a pivot D_k ≤ 10⁻¹⁴ (the data
 // do not determine that combination of θ) contributes a zero row of R and ρ₁,k = 0.
+//
+// Ceres evaluates each accepted point up to three times (the candidate's cost, the gradient of its
+// projected line search, the Jacobian of the accepted step); the block keeps the ρ and R of the
+// last θ and answers a repeated θ from them. That memo makes Evaluate unsafe to call from two
+// threads at once: the fit solves with one thread.
 template <class Law>
 class NormalEquationsResiduals final : public ceres::SizedCostFunction<4, 1, 1, 1> {
  public:
@@ -30,8 +38,14 @@ class NormalEquationsResiduals final : public ceres::SizedCostFunction<4, 1, 1, 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
+  // ρ and R = ∂ρ/∂θ (its first three rows; the fourth is zero) at θ.
+  void compute(const std::array<double, 3>& theta) const;
+
   const WeightedPoint* points_;
   int count_;
+  mutable std::array<double, 3> theta_{std::nan(""), std::nan(""), std::nan("")};
+  mutable std::array<double, 4> rho_{};
+  mutable std::array<std::array<double, 3>, 3> R_{};
 };
 
 }  // namespace granflow::fitting

@@ -110,6 +110,7 @@ class JointFit {
     ceres::Solver::Options solver_options;
     solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // JᵀJ is 3×3 to 12×12
     solver_options.max_num_iterations = options_.max_iterations;
+    solver_options.num_threads = 1;  // NormalEquationsResiduals memoises its last evaluation
     // Tight tolerances: noise-free data must be recovered to 1e-8 relative (rheology_fit_test).
     solver_options.function_tolerance = 1e-15;
     solver_options.gradient_tolerance = 1e-16;

@@ -10,3 +10,7 @@ granflow_test(model_check_test SOURCES model_check_test.cpp LIBS granflow_fittin
 granflow_test(fit_command_test SOURCES fit_command_test.cpp LIBS granflow_fitting)
 add_dependencies(fit_command_test granflow)
 granflow_test(covariance_calibration_slow_test SOURCES covariance_calibration_slow_test.cpp LIBS granflow_fitting SLOW)
+granflow_test(law_residuals_test SOURCES law_residuals_test.cpp LIBS granflow_fitting Ceres::ceres)
+target_include_directories(law_residuals_test PRIVATE ${CMAKE_SOURCE_DIR}/fitting/src)
+granflow_test(parameter_covariance_test SOURCES parameter_covariance_test.cpp LIBS granflow_fitting)
+target_include_directories(parameter_covariance_test PRIVATE ${CMAKE_SOURCE_DIR}/fitting/src)
