@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps deps-lammps configure build test test-slow bench bench-report demo rheology clean
+.PHONY: all deps deps-lammps deps-bench configure build test test-slow bench bench-report bench-fit-scipy demo rheology clean
 
 all: build
 
@@ -12,6 +12,9 @@ deps:
 
 deps-lammps:
 	@bash scripts/dependencies.sh lammps
+
+deps-bench:
+	@bash scripts/dependencies.sh bench
 
 $(BUILD)/CMakeCache.txt: | deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) || (rm -f $@; false)
@@ -38,6 +41,12 @@ BENCH_REPORT ?= docs/benchmarks.md
 BENCH_FULL ?= 0
 bench-report: bench
 	BUILD=$(BUILD) BENCH_FULL=$(BENCH_FULL) bash scripts/bench_report.sh $(BENCH_REPORT)
+
+# granflow fit against scipy's curve_fit on the same CSV files (bench/fit_scipy.py): CPU times,
+# their ratio and the agreement of the parameters. Run it on an idle machine.
+bench-fit-scipy: configure deps-bench
+	cmake --build $(BUILD) -j $(JOBS) --target fit_bench
+	/usr/bin/python3 bench/fit_scipy.py --bench $(BUILD)/bench/fit_bench
 
 demo: build
 	$(BUILD)/cli/granflow demo --report docs/validation.md --readme README.md

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The one list of granflow's system dependencies (Debian 12 packages) and their installer.
 # `make deps` runs this: it installs the missing packages with apt-get when run as root and
-# otherwise prints the exact apt-get line and fails. Extra groups: `lammps` (make deps-lammps).
+# otherwise prints the exact apt-get line and fails. Extra groups: `lammps` (make deps-lammps),
+# `bench` (make deps-bench: scipy for bench/fit_scipy.py, run with /usr/bin/python3).
 set -euo pipefail
 
 packages=(
@@ -20,6 +21,9 @@ packages=(
 )
 if [[ "${1:-}" == "lammps" ]]; then
   packages=(lammps openmpi-bin)
+fi
+if [[ "${1:-}" == "bench" ]]; then
+  packages=(python3-scipy python3-numpy)
 fi
 
 missing=()
