@@ -5,7 +5,8 @@
 //   fit_bench --time-csv FILE [--repeats N]
 // The second times N complete fits of a CSV file as `granflow fit` does them with its defaults
 // (read the CSV, select the bins, fit both states independently with the scaled covariance) in
-// thread CPU time, and prints the times and each state's parameters and standard errors.
+// thread CPU time after one untimed fit, and prints the times and each state's parameters and
+// standard errors.
 // Synthetic noisy bins (the paper's Table I, σ_μ = 0.01, σ_φ = 0.004, I from 0.01 to 1), half
 // disordered and half ordered; each row is the median over repeated complete fits (input checks,
 // starting values, Ceres solve, covariance) of both states, in thread CPU time (what the fit
@@ -115,7 +116,7 @@ std::vector<StateFit> fit_csv(const std::string& path) {
 
 int time_csv(const std::string& path, int repeats) {
   quiet_solver_logging();
-  std::vector<StateFit> fits;
+  std::vector<StateFit> fits = fit_csv(path);  // untimed: warm the heap, as scipy's process is
   std::printf("cpu_ms");
   for (int r = 0; r < repeats; ++r) {
     const double c0 = thread_cpu_ms();

@@ -1,7 +1,7 @@
 #pragma once
 // The one definition of granflow's local rheology (DESIGN.md "Rheology"; Jop, Forterre &
-// Pouliquen 2006; Mandal & Khakhar, Table I). Templated on the scalar so that Ceres autodiff
-// (ceres::Jet) and the continuum solver (double) evaluate the same expressions.
+// Pouliquen 2006; Mandal & Khakhar, Table I). Templated on the scalar types; the fit's residuals
+// (fitting/src/law_residuals.hpp) restate the laws with their derivatives, tested equal to these.
 #include <cmath>
 
 namespace granflow::fitting {
@@ -18,8 +18,8 @@ struct RheologyParameters {
 };
 
 // The laws take the inertial number and the parameters as separate scalar types and return the
-// type of the expression: double data with ceres::Jet parameters (the fit) give a Jet, all double
-// (the continuum solver) give a double.
+// type of the expression: all double (the continuum solver) give a double, double data with
+// automatic-differentiation parameters give their type.
 
 // μ(I) = μs + (μm − μs) / (1 + I0/I)  [written as (μm − μs) I / (I + I0), finite at I = 0]
 template <class T, class P>
