@@ -12,10 +12,14 @@ add_library(granflow_io
   src/atomic_file.cpp
   src/field_file.cpp
   src/hdf5_file.cpp
+  src/interrupt.cpp
+  src/output_path.cpp
   src/profiles_file.cpp
   src/provenance.cpp
   src/scene.cpp
-  src/standard_groups.cpp)
+  src/stale_temporaries.cpp
+  src/standard_groups.cpp
+  src/text_file.cpp)
 target_include_directories(granflow_io PUBLIC include)
 target_include_directories(granflow_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(granflow_io PUBLIC Eigen3::Eigen ${HDF5_LIBRARIES} PRIVATE tomlplusplus::tomlplusplus)

@@ -8,8 +8,11 @@
 
 namespace granflow::io {
 
-// Calls write(temporary_path), then renames the temporary to target. Throws granflow::Error
-// naming the target if the folder is missing or the rename fails.
+// Checks target (output_path.hpp), removes leftover temporaries of killed earlier writes
+// (stale_temporaries.hpp), creates the temporary, calls write(temporary_path), then renames the
+// temporary to target (through a symbolic link to a regular file: to that file). Throws
+// granflow::Error naming the target and the reason if the check, the creation or the rename
+// fails. While write runs, SIGINT or SIGTERM removes the temporary (interrupt.hpp).
 void write_atomically(const std::string& target, const std::function<void(const std::string&)>& write);
 
 }  // namespace granflow::io
