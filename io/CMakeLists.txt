@@ -13,6 +13,7 @@ add_library(granflow_io
   src/field_file.cpp
   src/hdf5_file.cpp
   src/interrupt.cpp
+  src/memory_limit.cpp
   src/output_path.cpp
   src/profiles_file.cpp
   src/provenance.cpp

@@ -4,19 +4,33 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <set>
 #include <sstream>
 
 #include "granflow/io/error.hpp"
 #include "granflow/io/profile_fields.hpp"
+#include "granflow/io/text_file.hpp"
 
 namespace granflow::io {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A value for a message: %g with the fewest digits (6 at least) that read back as the same
+// double, so 0.1000001 is not shown as 0.1.
+std::string shortest_number(double v) {
+  char text[32];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, v);
+    if (!std::isfinite(v) || std::strtod(text, nullptr) == v) break;
+  }
+  return text;
+}
 
 // An interval of allowed values, open or closed at each end.
 struct Range {
@@ -29,13 +43,7 @@ struct Range {
     return above && below;
   }
   std::string text() const {
-    auto num = [](double v) {
-      if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
-      std::ostringstream s;
-      s << v;
-      return s.str();
-    };
-    return std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+    return std::string(lo_open ? "(" : "[") + shortest_number(lo) + ", " + shortest_number(hi) + (hi_open ? ")" : "]");
   }
 };
 constexpr Range kPositive{0.0, kInf, true, true};
@@ -197,9 +205,7 @@ class TomlReader {
 
   void check_range(const char* table, const char* key, double value, Range range) const {
     if (!range.contains(value)) {
-      std::ostringstream s;
-      s << "= " << value << " is outside its allowed range " << range.text();
-      fail(table, key, s.str());
+      fail(table, key, "= " + shortest_number(value) + " is outside its allowed range " + range.text());
     }
   }
 
@@ -251,6 +257,51 @@ struct ValueCollector {
   }
 };
 
+// Limits that involve more than one key, or an upper bound no range above states. Each is a
+// bound a real scene stays far inside; beyond it the DEM or the continuum fails obscurely.
+void check_limits(const Scene& s, const std::string& source) {
+  auto fail = [&](const std::string& what) { throw Error(source + ": " + what); };
+  auto at_most = [&](const char* key, double value, double max, const char* why) {
+    if (value > max)
+      fail(std::string(key) + " = " + shortest_number(value) + " is above " + shortest_number(max) + " (" + why + ")");
+  };
+  // Lengths are in particle diameters. 10^8 particles (the count limit) cover 10^4 x 10^4 d^2
+  // with one layer: a longer or wider channel cannot hold a flow.
+  at_most("channel.length", s.channel.length, 1e4, "10^8 particles, the count limit, cover at most 10^4 x 10^4 d^2");
+  at_most("channel.width", s.channel.width, 1e4, "10^8 particles, the count limit, cover at most 10^4 x 10^4 d^2");
+  if (s.continuum.height)
+    at_most("continuum.height", *s.continuum.height, 1e4, "10^8 particles, the count limit, fill at most 10^4 d^3");
+  // The base is a slice of a packed bed; its roughness needs about one diameter.
+  at_most("channel.base_thickness", s.channel.base_thickness, 10.0, "the base's roughness needs about one diameter");
+  // The unit of length is the mean diameter d: the scene's diameter is 1 up to a rescaling. The
+  // mass goes as d^3 and the contact time as d^(3/2); 0.01 to 100 keeps both far from underflow.
+  const Range diameters{0.01, 100.0, false, false};
+  if (!diameters.contains(s.particles.diameter))
+    fail("particles.diameter = " + shortest_number(s.particles.diameter) + " is outside " + diameters.text() +
+         " (lengths are in units of the mean diameter)");
+  // Time step against the contact time of the stiffest, lightest contact. Two of the smallest
+  // particles (d_min = d (1 - polydispersity), m = rho pi d_min^3 / 6 = d_min^3 at rho = 6/pi)
+  // have m_eff = m/2. The normal spring with the damping of restitution e oscillates with
+  // omega^2 = kn/m_eff - gamma_n^2/4, which with gamma_n of e (dem/contact_law.hpp) gives the
+  // contact time t_c = pi/omega = sqrt(m_eff (pi^2 + ln^2 e) / k). The tangential spring drives
+  // the contact point with the rolling inertia too (m/(1 + m r^2/I) = 2m/7 for a sphere), so its
+  // stiffness counts as 7/2 kt: k = max(kn, 3.5 kt). Velocity Verlet is stable for omega dt < 2;
+  // a particle pressed by six contacts at once feels up to 6 k, so omega sqrt(6) dt < 2, i.e.
+  // dt < 2 t_c/(pi sqrt 6) = t_c/3.85: dt <= t_c/4. The default (dt = 1e-4, kn = 2e5, e = 0.88,
+  // polydispersity 0.05: t_c = 4.6e-3) is at t_c/46, a margin of 11.
+  const double d_min = s.particles.diameter * (1.0 - s.particles.polydispersity);
+  const double m_eff = 0.5 * d_min * d_min * d_min;
+  const double log_e = std::log(s.particles.restitution);
+  const double k = std::max(s.particles.kn, 3.5 * s.particles.kn * s.particles.kt_over_kn);
+  const double pi = 3.14159265358979323846;
+  const double contact_time = std::sqrt(m_eff * (pi * pi + log_e * log_e) / k);
+  if (!(s.run.dt <= contact_time / 4.0))
+    fail("run.dt = " + shortest_number(s.run.dt) + " is above a quarter of the contact time t_c = " +
+         shortest_number(contact_time) + " of particles.kn = " + shortest_number(s.particles.kn) +
+         " (velocity Verlet is unstable beyond dt = t_c/4 for a particle in six contacts; use dt <= " +
+         shortest_number(contact_time / 4.0) + ")");
+}
+
 }  // namespace
 
 double inclination_rad(const ChannelSpec& channel) {
@@ -270,17 +321,14 @@ Scene parse_scene(const std::string& toml_text, const std::string& source) {
   TomlReader reader(root, source);
   for_each_key(scene, reader);
   reader.reject_unknown();
+  check_limits(scene, source);
   scene.source = source;
   scene.toml = toml_text;
   return scene;
 }
 
 Scene read_scene_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open scene file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_scene(text.str(), path);
+  return parse_scene(read_text_file(path, "scene file"), path);
 }
 
 std::vector<std::pair<std::string, SceneValue>> scene_values(const Scene& scene) {
