@@ -1,11 +1,12 @@
 #include "granflow/fitting/csv_data.hpp"
 
 #include <charconv>
-#include <fstream>
+#include <cmath>
 #include <sstream>
 #include <string_view>
 
 #include "granflow/io/error.hpp"
+#include "granflow/io/text_file.hpp"
 
 namespace granflow::fitting {
 namespace {
@@ -93,6 +94,11 @@ FitData parse_csv_data(const std::string& text, const std::string& source) {
         throw Error(where + ": " + name + " = '" + std::string(field) + "' is not a number");
       if (!std::isfinite(value)) throw Error(where + ": " + name + " = " + std::string(field) + " is not finite");
       if (value < 0.0) throw Error(where + ": " + name + " = " + std::string(field) + " is negative");
+      const std::string_view column = name;
+      if (column == "q6" && value > 1.0) throw Error(where + ": q6 = " + std::string(field) + " is outside [0, 1]");
+      if (column == "phi" && !(value > 0.0 && value < 1.0))
+        throw Error(where + ": phi = " + std::string(field) + " is outside (0, 1)");
+      if (column == "I" && value == 0.0) throw Error(where + ": I = " + std::string(field) + " is not positive");
       if (layout[k]->value) bin.*(layout[k]->value) = value;
       else bin.*(layout[k]->spread) = value;
     }
@@ -104,11 +110,7 @@ FitData parse_csv_data(const std::string& text, const std::string& source) {
 }
 
 FitData read_csv_data(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open CSV file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_csv_data(text.str(), path);
+  return parse_csv_data(io::read_text_file(path, "CSV file"), path);
 }
 
 }  // namespace granflow::fitting

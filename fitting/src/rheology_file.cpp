@@ -3,10 +3,10 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "granflow/io/atomic_file.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/text_file.hpp"
 
 namespace granflow::fitting {
 namespace {
@@ -23,17 +23,58 @@ constexpr ParameterSlot kParameters[] = {
     {"phi_max", &RheologyParameters::phi_max}, {"a", &RheologyParameters::a},
     {"b", &RheologyParameters::b}};
 
+// Typed access that names the file and the key: a wrong type is an error of the file, never a
+// library exception.
+class Reader {
+ public:
+  explicit Reader(const std::string& source) : source_(source) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw Error(source_ + ": " + key + " " + what);
+  }
+  const json& object(const json& parent, const char* name, const std::string& key) const {
+    if (!parent.contains(name)) fail(key, "is missing");
+    if (!parent[name].is_object()) fail(key, "must be an object");
+    return parent[name];
+  }
+  double number(const json& value, const std::string& key) const {
+    if (!value.is_number()) fail(key, "must be a number");
+    const double v = value.get<double>();
+    if (!std::isfinite(v)) fail(key, "is not finite");
+    return v;
+  }
+  double number_or_null(const json& value, const std::string& key) const {
+    return value.is_null() ? std::nan("") : number(value, key);
+  }
+  long count(const json& value, const std::string& key) const {
+    if (!value.is_number_integer() || value.get<long long>() < 0) fail(key, "must be a non-negative integer");
+    return value.get<long>();
+  }
+  std::string string(const json& value, const std::string& key) const {
+    if (!value.is_string()) fail(key, "must be a string");
+    return value.get<std::string>();
+  }
+  std::vector<std::string> strings(const json& value, const std::string& key) const {
+    if (!value.is_array()) fail(key, "must be an array of strings");
+    std::vector<std::string> out;
+    for (const json& v : value) out.push_back(string(v, key));
+    return out;
+  }
+
+ private:
+  const std::string& source_;
+};
+
 void read_state(const json& root, const char* state, const std::string& source, RheologyParameters& p,
                 StateFitSummary& summary) {
+  const Reader r(source);
   if (!root.contains(state) || !root[state].is_object())
     throw Error(source + ": missing object \"" + state + "\"");
   const json& s = root[state];
+  const std::string prefix = std::string(state) + ".";
   for (const ParameterSlot& slot : kParameters) {
     if (!s.contains(slot.name)) throw Error(source + ": " + state + "." + slot.name + " is missing");
-    if (!s[slot.name].is_number()) throw Error(source + ": " + state + "." + slot.name + " must be a number");
-    double v = s[slot.name].get<double>();
-    if (!std::isfinite(v)) throw Error(source + ": " + state + "." + slot.name + " is not finite");
-    p.*slot.member = v;
+    p.*slot.member = r.number(s[slot.name], prefix + slot.name);
   }
   auto need = [&](bool ok, const std::string& what) {
     if (!ok) throw Error(source + ": " + state + ": " + what);
@@ -44,28 +85,30 @@ void read_state(const json& root, const char* state, const std::string& source, 
   need(p.phi_max > 0.0 && p.phi_max < 0.75, "needs 0 < phi_max < 0.75");
   need(p.a >= 0.0 && p.b > 0.0, "needs a >= 0 and b > 0");
   if (s.contains("stderr")) {
-    for (const auto& [name, value] : s["stderr"].items()) {
-      if (!value.is_number()) throw Error(source + ": " + state + ".stderr." + name + " must be a number");
-      summary.standard_error[name] = value.get<double>();
-    }
+    const json& e = r.object(s, "stderr", prefix + "stderr");
+    for (const auto& [name, value] : e.items()) summary.standard_error[name] = r.number(value, prefix + "stderr." + name);
   }
-  if (s.contains("n_points")) summary.n_points = s["n_points"].get<long>();
-  if (s.contains("rms")) summary.rms = s["rms"].get<double>();
-  if (s.contains("rms_mu")) summary.rms_mu = s["rms_mu"].get<double>();
-  if (s.contains("rms_phi")) summary.rms_phi = s["rms_phi"].get<double>();
+  if (s.contains("n_points")) summary.n_points = r.count(s["n_points"], prefix + "n_points");
+  if (s.contains("rms")) summary.rms = r.number(s["rms"], prefix + "rms");
+  if (s.contains("rms_mu")) summary.rms_mu = r.number(s["rms_mu"], prefix + "rms_mu");
+  if (s.contains("rms_phi")) summary.rms_phi = r.number(s["rms_phi"], prefix + "rms_phi");
   if (s.contains("correlation")) {
-    const json& c = s["correlation"];
-    summary.correlation_parameters = c.at("parameters").get<std::vector<std::string>>();
-    for (const json& row : c.at("matrix")) {
+    const std::string key = prefix + "correlation";
+    const json& c = r.object(s, "correlation", key);
+    if (!c.contains("parameters")) r.fail(key + ".parameters", "is missing");
+    summary.correlation_parameters = r.strings(c["parameters"], key + ".parameters");
+    if (!c.contains("matrix") || !c["matrix"].is_array()) r.fail(key + ".matrix", "must be an array of rows");
+    for (const json& row : c["matrix"]) {
+      if (!row.is_array()) r.fail(key + ".matrix", "must be an array of rows");
       std::vector<double> values;
-      for (const json& v : row) values.push_back(v.is_null() ? std::nan("") : v.get<double>());
+      for (const json& v : row) values.push_back(r.number_or_null(v, key + ".matrix"));
       if (values.size() != summary.correlation_parameters.size())
         throw Error(source + ": " + state + ".correlation.matrix rows must have one entry per parameter");
       summary.correlation.push_back(values);
     }
   }
-  if (s.contains("at_bound")) summary.at_bound = s["at_bound"].get<std::vector<std::string>>();
-  if (s.contains("shared")) summary.shared = s["shared"].get<std::vector<std::string>>();
+  if (s.contains("at_bound")) summary.at_bound = r.strings(s["at_bound"], prefix + "at_bound");
+  if (s.contains("shared")) summary.shared = r.strings(s["shared"], prefix + "shared");
 }
 
 json write_state(const RheologyParameters& p, const StateFitSummary& summary) {
@@ -96,24 +139,23 @@ RheologyFile parse_rheology(const std::string& json_text, const std::string& sou
   json root;
   try {
     root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number beyond the double range
     throw Error(source + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   if (!root.is_object()) throw Error(source + ": a rheology file must be a JSON object");
+  const Reader r(source);
   RheologyFile file;
   file.source = source;
-  try {
-    read_state(root, "disordered", source, file.rheology.disordered, file.disordered_fit);
-    read_state(root, "ordered", source, file.rheology.ordered, file.ordered_fit);
-  } catch (const json::exception& e) {
-    throw Error(source + ": " + std::string(e.what()));
-  }
-  std::string interpolation = root.value("interpolation", std::string("linear_q6"));
+  read_state(root, "disordered", source, file.rheology.disordered, file.disordered_fit);
+  read_state(root, "ordered", source, file.rheology.ordered, file.ordered_fit);
+  const std::string interpolation =
+      root.contains("interpolation") ? r.string(root["interpolation"], "interpolation") : "linear_q6";
   if (interpolation != "linear_q6")
     throw Error(source + ": interpolation \"" + interpolation + "\" is not supported (only \"linear_q6\")");
   if (!(file.rheology.ordered.q6 > file.rheology.disordered.q6))
     throw Error(source + ": ordered.q6 must be larger than disordered.q6 for the linear_q6 interpolation");
-  const std::string measure = root.value("friction_measure", std::string("invariant"));
+  const std::string measure =
+      root.contains("friction_measure") ? r.string(root["friction_measure"], "friction_measure") : "invariant";
   try {
     file.measure = parse_friction_measure(measure);
   } catch (const Error& e) {
@@ -121,14 +163,16 @@ RheologyFile parse_rheology(const std::string& json_text, const std::string& sou
   }
   if (root.contains("wall_friction_ratio")) {
     const json& w = root["wall_friction_ratio"];
-    if (!w.is_object() || !w.contains("value") || !w["value"].is_number() || !(w["value"].get<double>() > 0.0))
+    if (!w.is_object() || !w.contains("value") || !w["value"].is_number() || !(w["value"].get<double>() > 0.0) ||
+        !std::isfinite(w["value"].get<double>()))
       throw Error(source + ": wall_friction_ratio.value must be a positive number");
-    WallFrictionRatio r;
-    r.value = w["value"].get<double>();
-    r.standard_error = w.contains("stderr") && w["stderr"].is_number() ? w["stderr"].get<double>() : NAN;
-    r.n_bins = w.contains("n_points") ? w["n_points"].get<std::size_t>() : 0;
-    r.n_contact_bins = w.contains("n_contact_points") ? w["n_contact_points"].get<std::size_t>() : 0;
-    file.wall_friction_ratio = r;
+    WallFrictionRatio ratio;
+    ratio.value = w["value"].get<double>();
+    ratio.standard_error = w.contains("stderr") ? r.number_or_null(w["stderr"], "wall_friction_ratio.stderr") : NAN;
+    ratio.n_bins = w.contains("n_points") ? std::size_t(r.count(w["n_points"], "wall_friction_ratio.n_points")) : 0;
+    ratio.n_contact_bins =
+        w.contains("n_contact_points") ? std::size_t(r.count(w["n_contact_points"], "wall_friction_ratio.n_contact_points")) : 0;
+    file.wall_friction_ratio = ratio;
   }
   return file;
 }
@@ -138,11 +182,7 @@ double continuum_wall_friction(const RheologyFile& file, double mu_pw) {
 }
 
 RheologyFile read_rheology_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open rheology file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_rheology(text.str(), path);
+  return parse_rheology(io::read_text_file(path, "rheology file"), path);
 }
 
 std::string rheology_to_json(const RheologyFile& file) {
@@ -161,6 +201,12 @@ std::string rheology_to_json(const RheologyFile& file) {
 
 void write_rheology_file(const std::string& path, const RheologyFile& file) {
   std::string text = rheology_to_json(file);
+  // A file its own reader would refuse (a fit ended on nonsense, e.g. I0 = 0) is not written.
+  try {
+    parse_rheology(text, path);
+  } catch (const Error& e) {
+    throw Error(path + " was not written: the rheology breaks the file's rules (" + e.what() + ")");
+  }
   io::write_atomically(path, [&](const std::string& temporary) {
     std::ofstream out(temporary);
     out << text;
