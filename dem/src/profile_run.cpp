@@ -18,6 +18,7 @@
 #include "granflow/dem/settling.hpp"
 #include "granflow/dem/simulation_frame.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/interrupt.hpp"
 
 namespace granflow::dem {
 namespace {
@@ -201,8 +202,13 @@ io::Profiles run_profiles(const io::Scene& scene, const ProfileRunOptions& optio
     while (sim->time() < end - half_step) {
       const double snapshot_time = options.snapshot ? next_multiple(options.snapshot_every) : INFINITY;
       const double stop = std::min({end, last_checkpoint + options.checkpoint_every, snapshot_time});
-      sim->advance(std::max(stop - sim->time(), sim->model().dt), stage, options.progress, options.progress_interval,
-                   sample_interval, sample);
+      try {  // a progress callback that throws io::Interrupted stops the run between batches
+        sim->advance(std::max(stop - sim->time(), sim->model().dt), stage, options.progress, options.progress_interval,
+                     sample_interval, sample);
+      } catch (const io::Interrupted&) {
+        checkpoint(true);
+        throw;
+      }
       if (std::abs(sim->time() - snapshot_time) < half_step) options.snapshot(*sim);
       checkpoint(false);
     }

@@ -97,7 +97,39 @@ std::string Simulation::rng_state() const {
   return out.str();
 }
 
+namespace {
+
+// Why the state cannot be integrated on, or "" — checked at each neighbour-list rebuild (every
+// few dozen steps of a stable run; O(N), never in the force loop): a non-finite position or
+// velocity, a centre past a sidewall or below the base (the particle left the box), or a speed
+// that crosses half the Verlet skin in one step (the kinetic energy has exploded: contacts would
+// be missed and the next cell grid would grow without bound).
+std::string instability(const ParticleState& s, const BumpyBase& base, const Model& m, double time) {
+  double bottom = -INFINITY;
+  if (base.size() > 0) bottom = *std::min_element(base.y.begin(), base.y.end()) - base.radius;
+  const double max_speed = 0.5 * m.skin / m.dt;
+  auto where = [&](std::size_t i, const char* what) {
+    std::ostringstream text;
+    text << "dem: the run became unstable at t = " << time << ": particle " << s.id[i] << " at (" << s.x[i] << ", "
+         << s.y[i] << ", " << s.z[i] << ") with velocity (" << s.vx[i] << ", " << s.vy[i] << ", " << s.vz[i] << ") "
+         << what << "; reduce run.dt (" << m.dt << ") or particles.kn";
+    return text.str();
+  };
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double v2 = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vz[i] * s.vz[i];
+    if (!std::isfinite(s.x[i] + s.y[i] + s.z[i] + v2)) return where(i, "is not finite");
+    if (std::abs(s.z[i]) > 0.5 * m.width) return where(i, "has left the channel through a sidewall");
+    if (s.y[i] < bottom) return where(i, "has fallen through the base");
+    if (v2 > max_speed * max_speed) return where(i, "crosses half the Verlet skin in one step (exploding kinetic energy)");
+  }
+  return "";
+}
+
+}  // namespace
+
 void Simulation::rebuild() {
+  unstable_ = instability(state_, base_, model_, time_);
+  if (!unstable_.empty()) return;  // run_steps ends the batch and throws
   list_.build(state_, base_, model_.length, model_.width, model_.skin, threads_);
   list_valid_ = true;
 }
@@ -245,6 +277,7 @@ void Simulation::step(std::int64_t n) {
 void Simulation::run_steps(std::int64_t n) {
   const std::size_t count = state_.size();
   if (!list_valid_) rebuild();
+  if (!unstable_.empty()) throw Error(unstable_);
   if (threads_ > 1)
     for (auto& b : buffers_)
       if (b.size() != 6 * count) b.assign(6 * count, 0.0);
@@ -327,6 +360,7 @@ void Simulation::run_steps(std::int64_t n) {
       if (rebuild_now) {
         if (t == 0) rebuild();
         if (team > 1) sync->arrive_and_wait();
+        if (!unstable_.empty()) break;  // every thread sees it after the barrier
         s = bind();
       }
       // Contact forces into this thread's buffer (one thread: the particle arrays themselves).
@@ -394,6 +428,7 @@ void Simulation::run_steps(std::int64_t n) {
       max_sq = next_max_sq;
     }
   }
+  if (!unstable_.empty()) throw Error(unstable_);
   // Step by step, so that the time does not depend on how the steps were batched.
   for (std::int64_t k = 0; k < n; ++k) time_ += dt;
   steps_ += n;

@@ -120,6 +120,7 @@ class Simulation {
   BumpyBase base_;
   NeighbourList list_;
   bool list_valid_ = false;
+  std::string unstable_;  // why the last rebuild refused the state ("" = it did not)
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   int threads_ = 1;
