@@ -27,6 +27,9 @@
 #include "granflow/dem/profile_run.hpp"
 #include "granflow/dem/snapshot.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/interrupt.hpp"
+#include "granflow/io/memory_limit.hpp"
+#include "granflow/io/output_path.hpp"
 #include "granflow/io/profiles_file.hpp"
 #include "granflow/io/provenance.hpp"
 #include "granflow/io/scene.hpp"
@@ -54,6 +57,7 @@ dem::ProgressCallback progress_reporter(double log_every_seconds) {
   const bool terminal = isatty(STDERR_FILENO);
   auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
   return [terminal, last, log_every_seconds](const dem::Progress& p) {
+    io::throw_if_interrupted("dem");  // the run stops here, between batches of steps
     const auto now = std::chrono::steady_clock::now();
     if (!terminal && std::chrono::duration<double>(now - *last).count() < log_every_seconds) return;
     *last = now;
@@ -112,6 +116,17 @@ void run_lammps(const io::Scene& scene, const DemOptions& options, const Invocat
   print_summary(scene, profiles, options.output_path, "LAMMPS rank");
 }
 
+// The interrupted run's message: where it stopped and how to go on.
+io::Interrupted interrupted_run(const io::Interrupted& e, const DemOptions& options, const std::string& checkpoint) {
+  const std::string resume = "granflow dem " + options.scene_path + " -o " + options.output_path + " --resume";
+  if (!std::filesystem::exists(checkpoint))
+    return io::Interrupted(std::string(e.what()) + " before the first checkpoint; start again with: granflow dem " +
+                               options.scene_path + " -o " + options.output_path,
+                           e.signal());
+  return io::Interrupted(std::string(e.what()) + "; the run is saved in " + checkpoint + "; continue with: " + resume,
+                         e.signal());
+}
+
 void run_dem(const DemOptions& options, const Invocation& invocation) {
   const io::Scene scene = io::read_scene_file(options.scene_path);
   if (!(options.checkpoint_every > 0.0))
@@ -121,11 +136,18 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
   const std::filesystem::path output(options.output_path);
   if (!output.parent_path().empty() && !std::filesystem::is_directory(output.parent_path()))
     throw Error(options.output_path + ": the output folder does not exist");
+  // Every file the run writes is checked before it starts: a finished run must not fail to write.
+  io::check_output_file(options.output_path, {options.scene_path});
+  if (options.engine == "native") {
+    io::check_output_file(dem::checkpoint_path_for(options.output_path), {options.scene_path});
+    if (options.snapshot_every > 0.0) io::check_output_file(options.output_path + ".snapshots.dump", {options.scene_path});
+  }
   if (options.engine == "lammps") {
     run_lammps(scene, options, invocation);
     return;
   }
   if (options.deck_only) throw Error("dem: --deck-only needs --engine lammps");
+  io::check_memory(scene, "the DEM run", io::dem_memory_bytes(scene));
 
   dem::ProfileRunOptions run;
   run.threads = options.threads;
@@ -139,7 +161,15 @@ void run_dem(const DemOptions& options, const Invocation& invocation) {
     run.snapshot_every = options.snapshot_every;
     run.snapshot = [snapshot_path](const dem::Simulation& s) { dem::append_snapshot(snapshot_path, s); };
   }
-  io::Profiles profiles = dem::run_profiles(scene, run);
+  // SIGINT and SIGTERM stop the run at the next batch of steps, after a checkpoint.
+  io::defer_interrupts();
+  io::Profiles profiles;
+  try {
+    profiles = dem::run_profiles(scene, run);
+  } catch (const io::Interrupted& e) {
+    if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+    throw interrupted_run(e, options, run.checkpoint_path);
+  }
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
   io::write_profiles(options.output_path, profiles);
   print_summary(scene, profiles, options.output_path, "thread");

@@ -12,6 +12,8 @@
 #include "granflow/fitting/model_check.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/fitting/rheology_fit.hpp"
+#include "granflow/io/error.hpp"
+#include "granflow/io/output_path.hpp"
 #include "granflow/pipeline/rheology_from_data.hpp"
 
 namespace granflow::cli {
@@ -32,7 +34,7 @@ struct FitCommandOptions {
   std::string fallback;  // rheology file for a state with too few bins
   bool check = false;
   double check_tolerance = 0.1;
-  std::size_t worst = 5;
+  int worst = 5;
 };
 
 void print_selection(const BinSelection& s, const SelectionRules& rules, std::size_t n_inputs) {
@@ -112,6 +114,20 @@ void print_check(const ModelCheck& c) {
 }
 
 void run_fit(const FitCommandOptions& options, const Invocation&) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw Error("fit: " + what);
+  };
+  require(std::isfinite(options.robust_scale) && options.robust_scale >= 0.0,
+          "--robust-scale must be a finite number >= 0 (got " + std::to_string(options.robust_scale) + ")");
+  require(options.worst >= 0, "--worst must be >= 0 (got " + std::to_string(options.worst) + ")");
+  require(std::isfinite(options.check_tolerance) && options.check_tolerance > 0.0,
+          "--check-tolerance must be a finite positive number (got " + std::to_string(options.check_tolerance) + ")");
+  require(std::isfinite(options.mu_std_floor) && options.mu_std_floor > 0.0 && std::isfinite(options.phi_std_floor) &&
+              options.phi_std_floor > 0.0,
+          "--mu-std-floor and --phi-std-floor must be finite positive numbers");
+  std::vector<std::string> inputs = options.inputs;
+  inputs.push_back(options.fallback);
+  io::check_output_file(options.output_path, inputs);
   quiet_solver_logging();  // the fit reports a failed covariance itself ("no standard errors: ...")
   pipeline::RheologyFitSettings settings;
   FitOptions& fit_options = settings.fit;
@@ -143,7 +159,7 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
                 w->value, w->standard_error, w->n_bins, w->n_contact_bins);
   print_table({fit.states.begin(), fit.states.end()});
   if (options.check)
-    print_check(check_model(fit.file.rheology, selection.flowing, options.check_tolerance, options.worst));
+    print_check(check_model(fit.file.rheology, selection.flowing, options.check_tolerance, std::size_t(options.worst)));
   write_rheology_file(options.output_path, fit.file);
   std::printf("\nwrote %s\n", options.output_path.c_str());
 }

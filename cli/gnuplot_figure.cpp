@@ -47,7 +47,9 @@ void GnuplotFigure::grid_data(const std::string& name, const std::vector<double>
 
 std::string GnuplotFigure::render(const std::string& folder, const std::string& name) const {
   namespace fs = std::filesystem;
-  fs::create_directories(folder);
+  std::error_code error;
+  fs::create_directories(folder, error);
+  if (error) throw Error(folder + ": cannot create the figure folder (" + error.message() + ")");
   std::string script_path = (fs::path(folder) / (name + ".gp")).string();
   std::string png_path = (fs::path(folder) / (name + ".png")).string();
   io::write_atomically(png_path, [&](const std::string& temporary) {

@@ -1,13 +1,29 @@
 // granflow: DEM of dense granular channel flow -> fitted q6-weighted mu(I), phi(I) rheology ->
 // continuum prediction of the cross-section flow. See README.md and DESIGN.md.
+#include <filesystem>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "granflow/io/interrupt.hpp"
 #include "granflow/io/provenance.hpp"
+
+namespace {
+
+// The command line, for a failure no granflow check foresaw: it names the inputs.
+std::string command_line(int argc, char** argv) {
+  std::string text = "granflow";
+  for (int k = 1; k < argc; ++k) text.append(" ").append(argv[k]);
+  return text;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace granflow::cli;
+  granflow::io::install_interrupt_handlers();
   CLI::App app{"granflow: dense granular flow in inclined channels, from DEM to a continuum prediction.\n"
                "  dem       simulate the channel and write coarse-grained profiles (HDF5)\n"
                "  profiles  coarse-grain LAMMPS dumps into profiles (HDF5)\n"
@@ -40,11 +56,20 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e, std::cout, std::cerr);
     return kExitUsage;
+  } catch (const granflow::io::Interrupted& e) {
+    std::cerr << "granflow: " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const granflow::Error& e) {
     std::cerr << "granflow: " << e.what() << "\n";
     return exit_code(e.kind());
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "granflow: " << e.path1().string() << ": " << e.code().message() << "\n";
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "granflow: out of memory in `" << command_line(argc, argv) << "`\n";
+    return kExitInternal;
   } catch (const std::exception& e) {
-    std::cerr << "granflow: internal error: " << e.what() << "\n";
+    std::cerr << "granflow: internal error in `" << command_line(argc, argv) << "`: " << e.what() << "\n";
     return kExitInternal;
   }
   return kExitOk;

@@ -13,6 +13,7 @@
 #include "granflow/fitting/fit_data.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/output_path.hpp"
 
 namespace granflow::cli {
 namespace {
@@ -27,6 +28,17 @@ std::vector<io::Profiles> read_all(const std::vector<std::string>& paths) {
   std::vector<io::Profiles> out;
   for (const auto& p : paths) out.push_back(io::read_profiles(p));
   return out;
+}
+
+// A field drawn beside profiles must be a prediction of their scene: the same channel section
+// and inclination (the continuum settings may differ).
+void require_same_scene(const io::Profiles& profiles, const io::Field& field, const std::string& field_path) {
+  const io::ChannelSpec &a = profiles.scene.channel, &b = field.scene.channel;
+  if (a.width != b.width || a.inclination_deg != b.inclination_deg || a.wall_friction != b.wall_friction)
+    throw Error("plot: " + field_path + " is a prediction of another scene (width " + std::to_string(b.width) +
+                ", inclination " + std::to_string(b.inclination_deg) + ", wall friction " +
+                std::to_string(b.wall_friction) + ") than the profiles' (" + std::to_string(a.width) + ", " +
+                std::to_string(a.inclination_deg) + ", " + std::to_string(a.wall_friction) + ")");
 }
 
 std::vector<io::Field> read_fields(const std::vector<std::string>& paths, std::size_t expected) {
@@ -75,8 +87,10 @@ void add_plot_command(CLI::App& app, const Invocation&) {
   profiles->add_option("--field", o->fields, "Continuum predictions, one per profiles file");
   common(profiles);
   profiles->callback([o] {
+    io::check_output_folder(o->folder);
     auto runs = read_all(o->profiles);
     auto fields = read_fields(o->fields, runs.size());
+    for (std::size_t r = 0; r < fields.size(); ++r) require_same_scene(runs[r], fields[r], o->fields[r]);
     std::vector<ProfileRun> series;
     for (std::size_t r = 0; r < runs.size(); ++r) series.push_back({run_label(runs[r]), &runs[r], fields.empty() ? nullptr : &fields[r]});
     std::cout << centreline_profiles_figure(series, o->folder) << "\n";
@@ -86,8 +100,10 @@ void add_plot_command(CLI::App& app, const Invocation&) {
   section->add_option("--field", o->fields, "Continuum prediction of the same scene")->expected(0, 1);
   common(section);
   section->callback([o] {
+    io::check_output_folder(o->folder);
     auto runs = read_all(o->profiles);
     auto fields = read_fields(o->fields, 1);
+    if (!fields.empty()) require_same_scene(runs[0], fields[0], o->fields[0]);
     std::cout << cross_section_figure({run_label(runs[0]), &runs[0], fields.empty() ? nullptr : &fields[0]}, o->folder,
                                       "cross_section")
               << "\n";
@@ -96,6 +112,7 @@ void add_plot_command(CLI::App& app, const Invocation&) {
   history->add_option("files", o->profiles, "Profiles files, or checkpoints (NAME.checkpoint.h5) of runs in progress")->required();
   common(history);
   history->callback([o] {
+    io::check_output_folder(o->folder);
     std::vector<HistoryRun> runs;
     for (const auto& path : o->profiles) runs.push_back(history_of(path));
     std::cout << history_figure(runs, o->folder) << "\n";
@@ -107,6 +124,7 @@ void add_plot_command(CLI::App& app, const Invocation&) {
   rheology->add_option("--ordered-above", o->ordered_above, "q6 threshold of the ordered bins")->capture_default_str();
   common(rheology);
   rheology->callback([o] {
+    io::check_output_folder(o->folder);
     // The flowing bins exactly as granflow fit selects them (its default rules).
     fitting::SelectionRules rules;
     rules.disordered_q6_max = o->disordered_below;

@@ -1,6 +1,7 @@
 // granflow predict SCENE.toml --rheology RHEOLOGY.json [--q6 VALUE|PROFILES.h5] -o FIELD.h5
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
@@ -8,6 +9,8 @@
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
 #include "granflow/io/field_file.hpp"
+#include "granflow/io/memory_limit.hpp"
+#include "granflow/io/output_path.hpp"
 #include "granflow/io/scene.hpp"
 
 namespace granflow::cli {
@@ -20,17 +23,26 @@ struct PredictOptions {
   std::string output_path;
 };
 
-// --q6: a number (uniform order) or a profiles file (its q6 map); absent: disordered.
-continuum::Q6Source q6_source(const std::string& text, const fitting::Rheology& rheology) {
-  if (text.empty()) return continuum::uniform_q6(rheology.disordered.q6);
+// --q6 as a number, if it is one (otherwise it names a profiles file).
+std::optional<double> q6_number(const std::string& text) {
   std::size_t used = 0;
   double value = 0.0;
   try {
     value = std::stod(text, &used);
   } catch (const std::exception&) {
-    used = 0;
+    return std::nullopt;
   }
-  if (used == text.size()) return continuum::uniform_q6(value);
+  if (used != text.size()) return std::nullopt;
+  return value;
+}
+
+// --q6: a number (uniform order) or a profiles file (its q6 map); absent: disordered.
+continuum::Q6Source q6_source(const std::string& text, const fitting::Rheology& rheology) {
+  if (text.empty()) return continuum::uniform_q6(rheology.disordered.q6);
+  if (const auto value = q6_number(text)) {
+    if (!(*value >= 0.0 && *value <= 1.0)) throw Error("predict: --q6 " + text + " is outside [0, 1]");
+    return continuum::uniform_q6(*value);
+  }
   return continuum::q6_from_profiles(text);
 }
 
@@ -57,7 +69,11 @@ void print_summary(const continuum::Prediction& p, const io::Scene& scene, const
 
 void run_predict(const PredictOptions& options, const Invocation& invocation) {
   const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> inputs = {options.scene_path, options.rheology_path};
+  if (!options.q6.empty() && !q6_number(options.q6)) inputs.push_back(options.q6);
+  io::check_output_file(options.output_path, inputs);
   io::Scene scene = io::read_scene_file(options.scene_path);
+  io::check_memory(scene, "the continuum solve", io::continuum_memory_bytes(scene));
   fitting::RheologyFile rheology = fitting::read_rheology_file(options.rheology_path);
   continuum::Q6Source q6 = q6_source(options.q6, rheology.rheology);
   // The wall friction of the continuum's Coulomb law: the rheology file's effective one.

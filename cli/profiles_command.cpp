@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "granflow/dem/lammps_profiles.hpp"
+#include "granflow/io/output_path.hpp"
 #include "granflow/io/profiles_file.hpp"
 #include "granflow/io/provenance.hpp"
 #include "granflow/io/scene.hpp"
@@ -23,6 +24,9 @@ struct ProfilesOptions {
 };
 
 void run_profiles_command(const ProfilesOptions& options, const Invocation& invocation) {
+  std::vector<std::string> inputs = options.dumps;
+  inputs.push_back(options.scene_path);
+  io::check_output_file(options.output_path, inputs);
   const io::Scene scene = io::read_scene_file(options.scene_path);
   dem::LammpsDumpMeasurement measurement(scene);
   measurement.add_dumps(options.dumps);

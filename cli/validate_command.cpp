@@ -1,6 +1,7 @@
 // granflow validate PROFILES.h5 --rheology RHEOLOGY.json [--json] [--max-error X]
 // Predicts the profile's own scene (H from its particle count) with the profile's q6 map and
 // compares the prediction with the DEM (continuum/validation.hpp defines the measures).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -24,17 +25,22 @@ struct ValidateOptions {
   double max_error = 0.0;
 };
 
-void run_validate(const ValidateOptions& options, const Invocation&) {
+void run_validate(const ValidateOptions& options, const Invocation&, bool max_error_given) {
+  if (max_error_given && !(std::isfinite(options.max_error) && options.max_error > 0.0))
+    throw Error("validate: --max-error must be a finite positive number (got " + std::to_string(options.max_error) + ")");
   io::Profiles profiles = io::read_profiles(options.profiles_path);
   fitting::RheologyFile rheology = fitting::read_rheology_file(options.rheology_path);
   const pipeline::ValidationRun run = pipeline::validate_profiles(profiles, rheology, options.profiles_path);
   const continuum::ValidationReport& r = run.report;
+  if (r.nan_bins > 0)
+    throw Error("validate: " + options.profiles_path + ": " + std::to_string(r.nan_bins) +
+                " bins inside the flow have NaN vx or phi; the comparison would leave them out");
   if (options.json) {
     std::cout << validation_json(run).dump() << "\n";
   } else {
     print_validation_table({{options.profiles_path, run}});
   }
-  if (options.max_error > 0.0 && !(r.vx_rel_l2 <= options.max_error)) {
+  if (max_error_given && !(r.vx_rel_l2 <= options.max_error)) {
     throw Error("validate: " + options.profiles_path + ": vx_rel_l2 = " + std::to_string(r.vx_rel_l2) +
                     " exceeds --max-error " + std::to_string(options.max_error),
                 ErrorKind::check_failed);
@@ -49,9 +55,9 @@ void add_validate_command(CLI::App& app, const Invocation& invocation) {
   validate->add_option("profiles", options->profiles_path, "Profiles file (HDF5)")->required();
   validate->add_option("--rheology", options->rheology_path, "Rheology file (JSON)")->required();
   validate->add_flag("--json", options->json, "Print one JSON object instead of a table");
-  validate->add_option("--max-error", options->max_error,
-                       "Exit with code 5 if the cross-section vx error (vx_rel_l2) exceeds this");
-  validate->callback([options, invocation] { run_validate(*options, invocation); });
+  CLI::Option* max_error = validate->add_option("--max-error", options->max_error,
+                                                "Exit with code 5 if the cross-section vx error (vx_rel_l2) exceeds this");
+  validate->callback([options, invocation, max_error] { run_validate(*options, invocation, max_error->count() > 0); });
 }
 
 }  // namespace granflow::cli

@@ -24,6 +24,8 @@ struct ValidationReport {
   double flow_rate_dem = 0.0, flow_rate_continuum = 0.0;
   double fixed_bed_dem = 0.0, fixed_bed_continuum = 0.0;
   std::size_t flowing_bins = 0, material_bins = 0;
+  // Bins left out for a NaN: vx NaN inside the material, or φ NaN where vx is flowing.
+  std::size_t nan_bins = 0;
 };
 
 constexpr double kMaterialVolumeFraction = 0.3;
