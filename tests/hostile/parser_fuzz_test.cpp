@@ -1,0 +1,111 @@
+// Fuzz of the scene parser and the profiles reader with a fixed seed: random bytes, random
+// truncations and random key/value mutations of a valid file. Every case must end as a valid
+// result or as one granflow::Error of one line — no crash, no hang, no other exception.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <random>
+
+#include "../cli/synthetic_profiles.hpp"
+#include "../io/test_files.hpp"
+#include "granflow/io/error.hpp"
+#include "granflow/io/profiles_file.hpp"
+#include "granflow/io/scene.hpp"
+
+namespace granflow::testing {
+namespace {
+
+constexpr int kCasesPerKind = 150;
+
+// Runs f; a granflow::Error must be one line. Returns whether f succeeded.
+bool one_line_or_valid(const std::function<void()>& f, const std::string& what) {
+  try {
+    f();
+    return true;
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_FALSE(message.empty()) << what;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << what << ": " << message;
+  }
+  return false;
+}
+
+std::string random_bytes(std::mt19937_64& rng, std::size_t max_size) {
+  std::uniform_int_distribution<std::size_t> size(0, max_size);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::string s(size(rng), '\0');
+  for (char& c : s) c = static_cast<char>(byte(rng));
+  return s;
+}
+
+// Every key of the format with its value, from the default scene.
+std::string full_scene() { return io::scene_to_toml(io::parse_scene("[measure]\nfields = [\"vx\", \"phi\"]\n")); }
+
+// Replaces one value (or key) of a TOML text with a hostile one.
+std::string mutate_scene(const std::string& toml, std::mt19937_64& rng) {
+  static const std::vector<std::string> values = {
+      "0",   "-0.0",       "1e308", "-1e308", "nan",    "inf",    "-inf",         "1e-300",     "9223372036854775807",
+      "-1",  "0.1000001",  "true",  "\"x\"",  "[1, 2]", "{a = 1}", "1979-05-27", "\"\"", "[]", "0x10", "1_000"};
+  std::vector<std::size_t> lines = {0};
+  for (std::size_t k = 0; k < toml.size(); ++k)
+    if (toml[k] == '\n') lines.push_back(k + 1);
+  std::string out = toml;
+  const std::size_t start = lines[std::uniform_int_distribution<std::size_t>(0, lines.size() - 1)(rng)];
+  const std::size_t end = out.find('\n', start);
+  const std::size_t equals = out.find(" = ", start);
+  if (equals == std::string::npos || equals > end) return out.insert(start, "garbage = 1\n");
+  if (std::uniform_int_distribution<int>(0, 4)(rng) == 0) return out.replace(start, equals - start, "unknown_key");
+  return out.replace(equals + 3, end - equals - 3, values[std::uniform_int_distribution<std::size_t>(0, values.size() - 1)(rng)]);
+}
+
+TEST(SceneFuzz, RandomBytesTruncationsAndMutationsEndCleanly) {
+  std::mt19937_64 rng(20240601);
+  const std::string valid = full_scene();
+  int parsed = 0;
+  for (int k = 0; k < kCasesPerKind; ++k) {
+    const std::string bytes = random_bytes(rng, 300);
+    parsed += one_line_or_valid([&] { io::parse_scene(bytes, "fuzz.toml"); }, "random bytes");
+    const std::string cut = valid.substr(0, std::uniform_int_distribution<std::size_t>(0, valid.size())(rng));
+    parsed += one_line_or_valid([&] { io::parse_scene(cut, "fuzz.toml"); }, "truncation: " + cut);
+    std::string mutated = valid;
+    for (int m = 0, n = std::uniform_int_distribution<int>(1, 3)(rng); m < n; ++m) mutated = mutate_scene(mutated, rng);
+    parsed += one_line_or_valid(
+        [&] {
+          // A mutation that parses is a valid scene: it must write and read back the same.
+          const io::Scene s = io::parse_scene(mutated, "fuzz.toml");
+          EXPECT_EQ(io::scene_values(io::parse_scene(io::scene_to_toml(s))), io::scene_values(s)) << mutated;
+        },
+        "mutation: " + mutated);
+  }
+  EXPECT_GT(parsed, kCasesPerKind / 10);  // the truncations at line ends and harmless mutations parse
+}
+
+TEST(ProfilesFuzz, RandomBytesTruncationsAndCorruptionsEndCleanly) {
+  ScratchFolder dir;
+  const std::string valid_path = dir.file("valid.h5");
+  io::write_profiles(valid_path, synthetic_profiles(8.0, 6.0));
+  std::ifstream in(valid_path, std::ios::binary);
+  const std::string valid((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_GT(valid.size(), 1000u);
+  std::mt19937_64 rng(7);
+  const std::string path = dir.file("fuzz.h5");
+  auto read_bytes = [&](const std::string& bytes, const std::string& what) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    return one_line_or_valid([&] { io::read_profiles(path); }, what);
+  };
+  for (int k = 0; k < kCasesPerKind; ++k) {
+    read_bytes(random_bytes(rng, 2000), "random bytes");
+    read_bytes(valid.substr(0, std::uniform_int_distribution<std::size_t>(0, valid.size() - 1)(rng)), "truncation");
+    // Corrupt a few bytes past the superblock (the first 96 bytes: a damaged one is refused at once).
+    std::string corrupted = valid;
+    for (int m = 0; m < 4; ++m)
+      corrupted[std::uniform_int_distribution<std::size_t>(96, valid.size() - 1)(rng)] =
+          static_cast<char>(std::uniform_int_distribution<int>(0, 255)(rng));
+    read_bytes(corrupted, "corruption");
+  }
+  EXPECT_TRUE(read_bytes(valid, "the valid file"));
+}
+
+}  // namespace
+}  // namespace granflow::testing
