@@ -1,5 +1,7 @@
 // Fuzz of the scene parser and the profiles reader with a fixed seed: random bytes, random
-// truncations and random key/value mutations of a valid file. Every case must end as a valid
+// truncations and random key/value mutations of a valid file (for HDF5: files written with parts
+// dropped or replaced; flipping bytes inside an HDF5 file tests the HDF5 library, which can loop
+// on a damaged B-tree, not the reader). Every case must end as a valid
 // result or as one granflow::Error of one line — no crash, no hang, no other exception.
 #include <gtest/gtest.h>
 
@@ -12,6 +14,7 @@
 #include "granflow/io/error.hpp"
 #include "granflow/io/profiles_file.hpp"
 #include "granflow/io/scene.hpp"
+#include "granflow/io/standard_groups.hpp"
 
 namespace granflow::testing {
 namespace {
@@ -81,7 +84,50 @@ TEST(SceneFuzz, RandomBytesTruncationsAndMutationsEndCleanly) {
   EXPECT_GT(parsed, kCasesPerKind / 10);  // the truncations at line ends and harmless mutations parse
 }
 
-TEST(ProfilesFuzz, RandomBytesTruncationsAndCorruptionsEndCleanly) {
+// A profiles file whose parts are kept, dropped or replaced at random: maps of any shape, grids
+// of any length with NaN and infinite values, missing groups, a scene of hostile values.
+void write_mutated_profiles(const std::string& path, std::mt19937_64& rng) {
+  auto chance = [&](int percent) { return std::uniform_int_distribution<int>(0, 99)(rng) < percent; };
+  auto size = [&] { return std::uniform_int_distribution<Eigen::Index>(0, 6)(rng); };
+  auto value = [&] {
+    static const double special[] = {0.0, -1.0, 1e308, -1e308, NAN, INFINITY, 0.5, 1e-300};
+    return chance(30) ? special[std::uniform_int_distribution<int>(0, 7)(rng)]
+                      : std::uniform_real_distribution<double>(-2.0, 2.0)(rng);
+  };
+  auto vector = [&](Eigen::Index n) {
+    Eigen::VectorXd v(n);
+    for (Eigen::Index k = 0; k < n; ++k) v[k] = value();
+    return v;
+  };
+  auto map = [&](Eigen::Index rows, Eigen::Index cols) {
+    io::SectionMap m(rows, cols);
+    for (Eigen::Index i = 0; i < rows; ++i)
+      for (Eigen::Index k = 0; k < cols; ++k) m(i, k) = value();
+    return m;
+  };
+  const Eigen::Index ny = size(), nz = size();
+  io::Hdf5Writer out(path, chance(90) ? "profiles" : "field", chance(90) ? io::kProfilesFormatVersion : 99);
+  if (chance(90)) {
+    io::Scene scene;
+    scene.particles.count = std::uniform_int_distribution<std::int64_t>(-5, 100)(rng);
+    scene.channel.width = value();
+    scene.run.dt = value();
+    io::write_scene_group(out, scene);
+  }
+  if (chance(90)) out.write("/grid/y", vector(chance(80) ? ny : size()));
+  if (chance(90)) out.write("/grid/z", vector(chance(80) ? nz : size()));
+  for (const char* name : {"vx", "phi", "q6"}) {
+    if (chance(80)) out.write(std::string("/mean/") + name, chance(80) ? map(ny, nz) : map(size(), size()));
+    if (chance(80)) out.write(std::string("/std/") + name, chance(80) ? map(ny, nz) : map(size(), size()));
+  }
+  if (chance(90)) out.write("/fine/y", vector(size()));
+  if (chance(90)) out.write("/fine/number_density", map(size(), nz));
+  if (chance(50)) out.attribute("/measurement", "q6_cutoff", value());
+  if (chance(90)) io::write_provenance_group(out, io::Provenance{});
+  out.close();
+}
+
+TEST(ProfilesFuzz, RandomBytesTruncationsAndMutationsEndCleanly) {
   ScratchFolder dir;
   const std::string valid_path = dir.file("valid.h5");
   io::write_profiles(valid_path, synthetic_profiles(8.0, 6.0));
@@ -90,20 +136,20 @@ TEST(ProfilesFuzz, RandomBytesTruncationsAndCorruptionsEndCleanly) {
   ASSERT_GT(valid.size(), 1000u);
   std::mt19937_64 rng(7);
   const std::string path = dir.file("fuzz.h5");
+  auto read = [&](const std::string& what) { return one_line_or_valid([&] { io::read_profiles(path); }, what); };
   auto read_bytes = [&](const std::string& bytes, const std::string& what) {
     std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-    return one_line_or_valid([&] { io::read_profiles(path); }, what);
+    return read(what);
   };
+  int refused = 0;
   for (int k = 0; k < kCasesPerKind; ++k) {
-    read_bytes(random_bytes(rng, 2000), "random bytes");
-    read_bytes(valid.substr(0, std::uniform_int_distribution<std::size_t>(0, valid.size() - 1)(rng)), "truncation");
-    // Corrupt a few bytes past the superblock (the first 96 bytes: a damaged one is refused at once).
-    std::string corrupted = valid;
-    for (int m = 0; m < 4; ++m)
-      corrupted[std::uniform_int_distribution<std::size_t>(96, valid.size() - 1)(rng)] =
-          static_cast<char>(std::uniform_int_distribution<int>(0, 255)(rng));
-    read_bytes(corrupted, "corruption");
+    EXPECT_FALSE(read_bytes(random_bytes(rng, 2000), "random bytes"));
+    EXPECT_FALSE(read_bytes(valid.substr(0, std::uniform_int_distribution<std::size_t>(0, valid.size() - 1)(rng)),
+                            "truncation"));
+    write_mutated_profiles(path, rng);
+    refused += !read("mutation " + std::to_string(k));
   }
+  EXPECT_GT(refused, kCasesPerKind / 2);  // most mutations break a rule the reader checks
   EXPECT_TRUE(read_bytes(valid, "the valid file"));
 }
 
