@@ -10,6 +10,7 @@
 #include "granflow/dem/settling.hpp"
 #include "granflow/dem/simulation_frame.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/interrupt.hpp"
 
 namespace granflow::dem {
 namespace {
@@ -154,8 +155,13 @@ void NativeEngine::advance(double duration, const std::string& stage, double sam
   while (sim_.time() < end - half_step) {
     const double snapshot_time = options_.snapshot ? next_multiple(options_.snapshot_every) : INFINITY;
     const double stop = std::min({end, last_checkpoint_ + options_.checkpoint_every, snapshot_time});
-    sim_.advance(std::max(stop - sim_.time(), sim_.model().dt), stage, options_.progress, options_.progress_interval,
-                 sample_interval, sample);
+    try {  // a progress callback that throws io::Interrupted stops the run between batches
+      sim_.advance(std::max(stop - sim_.time(), sim_.model().dt), stage, options_.progress,
+                   options_.progress_interval, sample_interval, sample);
+    } catch (const io::Interrupted&) {
+      checkpoint(false);  // now, not when due: the resume starts here
+      throw;
+    }
     if (std::abs(sim_.time() - snapshot_time) < half_step) options_.snapshot(sim_);
     checkpoint(true);
   }
