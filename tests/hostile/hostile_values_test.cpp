@@ -38,6 +38,10 @@ struct Case {
   const char* toml;
   const char* message;
 };
+// The test's name in ctest: the scene text on one line.
+void PrintTo(const Case& c, std::ostream* out) {
+  for (const char* ch = c.toml; *ch; ++ch) *out << (*ch == '\n' ? ' ' : *ch);
+}
 
 class EngineLimit : public ::testing::TestWithParam<Case> {};
 
