@@ -24,6 +24,7 @@
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/atomic_file.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/output_path.hpp"
 #include "granflow/io/provenance.hpp"
 #include "granflow/pipeline/leave_one_out.hpp"
 #include "granflow/pipeline/rheology_from_data.hpp"
@@ -124,6 +125,9 @@ struct DemoOptions {
 };
 
 void run_demo(const DemoOptions& options) {
+  // The generated documents are checked before the work, like every output.
+  if (!options.report_path.empty()) io::check_output_file(options.report_path);
+  if (!options.readme_path.empty()) io::check_output_file(options.readme_path);
   const fs::path data = data_folder();
   const fs::path out = fs::absolute("granflow-demo");
   fitting::RheologyFile paper = fitting::read_rheology_file((data / "rheology/mandal_khakhar_table1.json").string());

@@ -149,6 +149,17 @@ TEST(OutputPath, PlotIntoAnExistingFileIsABadOutputNotAnInternalError) {
   EXPECT_EQ(contents(dir.file("taken")), "x");
 }
 
+TEST(OutputPath, TheDemoChecksItsReportAndDocumentBeforeTheWork) {
+  // A folder as the report is refused at once, before the fits and the figures (no granflow-demo
+  // folder appears in the working folder).
+  ScratchFolder dir;
+  std::filesystem::create_directory(dir.file("report.md"));
+  const Result r = run_granflow("demo --report " + dir.file("report.md"), true, dir.file("."));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(dir.file("report.md")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("granflow-demo")));
+}
+
 TEST(StaleTemporary, ALeftoverOfADeadProcessIsRemovedAndReported) {
   ScratchFolder dir;
   const std::string stale = dir.file(".out.txt.tmp." + std::to_string(dead_pid()));
