@@ -124,124 +124,158 @@ struct DemoOptions {
   std::string report_path, readme_path;
 };
 
+// The demo's state from step to step: the shipped data, the two fits, the validations, and every
+// table printed so far (the report).
+class Demo {
+ public:
+  explicit Demo(const fs::path& data)
+      : paper_(fitting::read_rheology_file((data / "rheology/mandal_khakhar_table1.json").string())),
+        shipped_(pipeline::read_shipped_data(data)),
+        training_(shipped_.training.pointers()),
+        held_out_(shipped_.held_out.pointers()),
+        settings_(demo_fit_settings(paper_)) {}
+
+  // 1. What the shipped training data are.
+  void describe_data() {
+    report_.section("", [&](std::FILE* f) {
+      std::fprintf(f, "granflow demo — DEM profiles → fitted q6-weighted rheology → continuum prediction → comparison\n");
+      for (std::size_t r = 0; r < training_.size(); ++r) {
+        const io::Profiles& p = *training_[r];
+        std::fprintf(f, "  %s: N = %lld, beta = %g, mu_pw = %g, %lld sets of %g, steady state %s\n",
+                     fs::path(shipped_.training.paths[r]).filename().c_str(),
+                     static_cast<long long>(p.scene.particles.count), p.scene.channel.inclination_deg,
+                     p.scene.channel.wall_friction, static_cast<long long>(p.scene.run.sets), p.scene.run.set_time,
+                     io::steady_state_text(p.steady_state.value()).c_str());
+      }
+    });
+  }
+
+  // 2–3. The fits in both measures, the paper's measure beside the paper.
+  void fit_both_measures() {
+    invariant_ = fit(fitting::FrictionMeasure::invariant);
+    continuum_ = fit(fitting::FrictionMeasure::continuum);
+    report_.section("", [&](std::FILE* f) {
+      const fitting::BinSelection& s = invariant_.selection;
+      std::fprintf(f, "\nbins: %zu, flowing %zu, disordered (q6 < %g) %zu, ordered (q6 > %g) %zu\n", s.total,
+                   s.flowing.size(), settings_.rules.disordered_q6_max, s.disordered.size(),
+                   settings_.rules.ordered_q6_min, s.ordered.size());
+    });
+    report_.section("rheology, invariant measure mu = |tau|/P (the paper's): fitted to the shipped DEM profiles "
+                    "(± one standard error) beside the paper's Table I",
+                    [&](std::FILE* f) { print_comparison(f, invariant_, paper_.rheology); });
+    report_.section("rheology, continuum measure mu = |(sxy, sxz)|/P_hydrostatic (what the continuum closure "
+                    "relates; used for the predictions)",
+                    [&](std::FILE* f) { print_comparison(f, continuum_, paper_.rheology); });
+    if (const auto& w = continuum_.result.file.wall_friction_ratio)
+      report_.section("", [&](std::FILE* f) {
+        std::fprintf(f, "wall friction, continuum measure: mu_w = %.3f ± %.3f times mu_pw (%zu sliding wall bins, %zu "
+                        "with tau_w from the wall contacts)\n",
+                     w->value, w->standard_error, w->n_bins, w->n_contact_bins);
+      });
+  }
+
+  // 4. Each profile's scene predicted and compared: in sample, held out, leave-one-out, and the
+  // training scenes with the other two closures.
+  void validate() {
+    const fitting::RheologyFile& file = continuum_.result.file;
+    in_sample_ = pipeline::validate_each(training_, shipped_.training.paths, file);
+    table("validation: each shipped scene predicted with the continuum-measure fit and its own q6 map", in_sample_);
+    if (!held_out_.empty()) {
+      held_out_rows_ = pipeline::validate_each(held_out_, shipped_.held_out.paths, file);
+      table("validation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit",
+            held_out_rows_);
+    }
+    if (shipped_.steady.size() >= 3)
+      table("leave-one-out: each steady shipped scene predicted with the continuum-measure fit to the others",
+            pipeline::leave_one_out(shipped_.steady, shipped_.steady_paths, fitting::FrictionMeasure::continuum,
+                                    settings_));
+    table("the same with the invariant-measure fit (the paper's mu, used as if it were the closure's)",
+          pipeline::validate_each(training_, shipped_.training.paths, invariant_.result.file));
+    table("the same with the paper's Table I rheology (mu_w = mu_pw)",
+          pipeline::validate_each(training_, shipped_.training.paths, paper_));
+  }
+
+  // 5. The paper's figures and the runs' flow histories.
+  void draw_figures(const fs::path& out) const {
+    std::vector<ProfileRun> series;
+    for (std::size_t r = 0; r < training_.size(); ++r)
+      series.push_back({run_label(*training_[r]), training_[r], prediction_of(in_sample_[r].run)});
+    // Fig. 3 over every shipped steady scene, the held-out ones with their out-of-sample predictions.
+    std::vector<ProfileRun> all_series = series;
+    for (std::size_t r = 0; r < held_out_.size(); ++r)
+      all_series.push_back({run_label(*held_out_[r]) + " (held out)", held_out_[r], prediction_of(held_out_rows_[r].run)});
+    std::vector<std::string> figures = {centreline_profiles_figure(all_series, out.string())};
+    // Figs. 5 and 6 in both measures: the paper's, and the one the predictions use.
+    for (const pipeline::ProfilesFit* fit : {&invariant_, &continuum_}) {
+      std::vector<RheologyPoint> points;
+      for (const fitting::FitBin& b : fit->selection.flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
+      const fitting::RheologyFile& file = fit->result.file;
+      figures.push_back(rheology_figure(points, file.rheology, file.measure, settings_.rules.disordered_q6_max,
+                                        settings_.rules.ordered_q6_min, out.string()));
+      figures.push_back(parity_figure(points, file.rheology, file.measure, settings_.rules.disordered_q6_max,
+                                      settings_.rules.ordered_q6_min, out.string()));
+    }
+    for (std::size_t r = 0; r < training_.size(); ++r)
+      figures.push_back(cross_section_figure(series[r], out.string(),
+                                             "cross_section_" + fs::path(shipped_.training.paths[r]).stem().string()));
+    // The flow histories of the shipped runs that kept one: steady when, and averaged over what.
+    std::vector<HistoryRun> histories;
+    for (const auto* set : {&training_, &held_out_})
+      for (const io::Profiles* p : *set)
+        if (HistoryRun h = history_run(*p); !h.time.empty()) histories.push_back(std::move(h));
+    if (!histories.empty()) figures.push_back(history_figure(histories, out.string()));
+    std::printf("\nfigures (PNG, with their gnuplot scripts) in %s:\n", out.c_str());
+    for (const auto& f : figures) std::printf("  %s\n", fs::path(f).filename().c_str());
+  }
+
+  // 6. The generated documents: the report of every table, the README's summary block.
+  void write_documents(const DemoOptions& options) const {
+    if (!options.report_path.empty()) {
+      const std::string md = report_.markdown(
+          "Validation report", "Generated by `make demo` (`granflow demo --report`), granflow " +
+                                   io::granflow_version() + ", from the shipped data in `data/`. Do not edit: rerun.");
+      io::write_atomically(options.report_path, [&](const std::string& temporary) {
+        std::ofstream file(temporary);
+        file << md;
+        if (!file) throw Error("demo: cannot write " + options.report_path);
+      });
+      std::printf("report: %s\n", options.report_path.c_str());
+    }
+    if (!options.readme_path.empty()) {
+      replace_generated_block(options.readme_path, "validation summary",
+                              summary_table(in_sample_, training_, held_out_rows_, held_out_));
+      std::printf("summary table: %s\n", options.readme_path.c_str());
+    }
+  }
+
+ private:
+  pipeline::ProfilesFit fit(fitting::FrictionMeasure measure) const {
+    return pipeline::fit_steady_profiles(training_, shipped_.training.paths, measure, settings_);
+  }
+  void table(const std::string& title, const std::vector<NamedValidation>& rows) {
+    report_.section(title, [&](std::FILE* f) { print_validation_table(rows, f); });
+  }
+
+  const fitting::RheologyFile paper_;
+  const pipeline::ShippedData shipped_;
+  const std::vector<const io::Profiles*> training_, held_out_;
+  const pipeline::RheologyFitSettings settings_;
+  pipeline::ProfilesFit invariant_, continuum_;
+  std::vector<NamedValidation> in_sample_, held_out_rows_;
+  DemoReport report_;
+};
+
 void run_demo(const DemoOptions& options) {
   // The generated documents are checked before the work, like every output.
   if (!options.report_path.empty()) io::check_output_file(options.report_path);
   if (!options.readme_path.empty()) io::check_output_file(options.readme_path);
-  const fs::path data = data_folder();
-  const fs::path out = fs::absolute("granflow-demo");
-  fitting::RheologyFile paper = fitting::read_rheology_file((data / "rheology/mandal_khakhar_table1.json").string());
   fitting::quiet_solver_logging();
-  DemoReport report;
-
-  // 1. The shipped data.
-  const pipeline::ShippedData shipped = pipeline::read_shipped_data(data);
-  const std::vector<const io::Profiles*> training = shipped.training.pointers(), held_out = shipped.held_out.pointers();
-  report.section("", [&](std::FILE* f) {
-    std::fprintf(f, "granflow demo — DEM profiles → fitted q6-weighted rheology → continuum prediction → comparison\n");
-    for (std::size_t r = 0; r < training.size(); ++r) {
-      const io::Profiles& p = *training[r];
-      std::fprintf(f, "  %s: N = %lld, beta = %g, mu_pw = %g, %lld sets of %g, steady state %s\n",
-                   fs::path(shipped.training.paths[r]).filename().c_str(), static_cast<long long>(p.scene.particles.count),
-                   p.scene.channel.inclination_deg, p.scene.channel.wall_friction, static_cast<long long>(p.scene.run.sets),
-                   p.scene.run.set_time, io::steady_state_text(p.steady_state.value()).c_str());
-    }
-  });
-
-  // 2–3. The fits, the paper's measure beside the paper.
-  const pipeline::RheologyFitSettings settings = demo_fit_settings(paper);
-  const pipeline::ProfilesFit invariant =
-      pipeline::fit_steady_profiles(training, shipped.training.paths, fitting::FrictionMeasure::invariant, settings);
-  const pipeline::ProfilesFit continuum =
-      pipeline::fit_steady_profiles(training, shipped.training.paths, fitting::FrictionMeasure::continuum, settings);
-  const fitting::RheologyFile& continuum_file = continuum.result.file;
-  report.section("", [&](std::FILE* f) {
-    const fitting::BinSelection& s = invariant.selection;
-    std::fprintf(f, "\nbins: %zu, flowing %zu, disordered (q6 < %g) %zu, ordered (q6 > %g) %zu\n", s.total,
-                 s.flowing.size(), settings.rules.disordered_q6_max, s.disordered.size(), settings.rules.ordered_q6_min,
-                 s.ordered.size());
-  });
-  report.section("rheology, invariant measure mu = |tau|/P (the paper's): fitted to the shipped DEM profiles "
-                 "(± one standard error) beside the paper's Table I",
-                 [&](std::FILE* f) { print_comparison(f, invariant, paper.rheology); });
-  report.section("rheology, continuum measure mu = |(sxy, sxz)|/P_hydrostatic (what the continuum closure "
-                 "relates; used for the predictions)",
-                 [&](std::FILE* f) { print_comparison(f, continuum, paper.rheology); });
-  if (const auto& w = continuum_file.wall_friction_ratio)
-    report.section("", [&](std::FILE* f) {
-      std::fprintf(f, "wall friction, continuum measure: mu_w = %.3f ± %.3f times mu_pw (%zu sliding wall bins, %zu with "
-                      "tau_w from the wall contacts)\n",
-                   w->value, w->standard_error, w->n_bins, w->n_contact_bins);
-    });
-
-  // 4. Predict each profile's scene and compare: in sample, held out, leave-one-out, other closures.
-  auto table = [&](const std::string& title, const std::vector<NamedValidation>& rows) {
-    report.section(title, [&](std::FILE* f) { print_validation_table(rows, f); });
-  };
-  const std::vector<NamedValidation> in_sample = pipeline::validate_each(training, shipped.training.paths, continuum_file);
-  table("validation: each shipped scene predicted with the continuum-measure fit and its own q6 map", in_sample);
-  std::vector<NamedValidation> held_out_rows;
-  if (!held_out.empty()) {
-    held_out_rows = pipeline::validate_each(held_out, shipped.held_out.paths, continuum_file);
-    table("validation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit",
-          held_out_rows);
-  }
-  if (shipped.steady.size() >= 3)
-    table("leave-one-out: each steady shipped scene predicted with the continuum-measure fit to the others",
-          pipeline::leave_one_out(shipped.steady, shipped.steady_paths, fitting::FrictionMeasure::continuum, settings));
-  table("the same with the invariant-measure fit (the paper's mu, used as if it were the closure's)",
-        pipeline::validate_each(training, shipped.training.paths, invariant.result.file));
-  table("the same with the paper's Table I rheology (mu_w = mu_pw)",
-        pipeline::validate_each(training, shipped.training.paths, paper));
-
-  // 5. Figures.
-  std::vector<ProfileRun> series;
-  for (std::size_t r = 0; r < training.size(); ++r)
-    series.push_back({run_label(*training[r]), training[r], prediction_of(in_sample[r].run)});
-  // Fig. 3 over every shipped steady scene, the held-out ones with their out-of-sample predictions.
-  std::vector<ProfileRun> all_series = series;
-  for (std::size_t r = 0; r < held_out.size(); ++r)
-    all_series.push_back({run_label(*held_out[r]) + " (held out)", held_out[r], prediction_of(held_out_rows[r].run)});
-  std::vector<std::string> figures = {centreline_profiles_figure(all_series, out.string())};
-  // Figs. 5 and 6 in both measures: the paper's, and the one the predictions use.
-  for (const pipeline::ProfilesFit* fit : {&invariant, &continuum}) {
-    std::vector<RheologyPoint> points;
-    for (const fitting::FitBin& b : fit->selection.flowing) points.push_back({b.I, b.mu, b.phi, b.q6});
-    const fitting::RheologyFile& file = fit->result.file;
-    figures.push_back(rheology_figure(points, file.rheology, file.measure, settings.rules.disordered_q6_max,
-                                      settings.rules.ordered_q6_min, out.string()));
-    figures.push_back(parity_figure(points, file.rheology, file.measure, settings.rules.disordered_q6_max,
-                                    settings.rules.ordered_q6_min, out.string()));
-  }
-  for (std::size_t r = 0; r < training.size(); ++r)
-    figures.push_back(cross_section_figure(series[r], out.string(),
-                                           "cross_section_" + fs::path(shipped.training.paths[r]).stem().string()));
-  // The flow histories of the shipped runs that kept one: steady when, and averaged over what.
-  std::vector<HistoryRun> histories;
-  for (const auto* set : {&training, &held_out})
-    for (const io::Profiles* p : *set)
-      if (HistoryRun h = history_run(*p); !h.time.empty()) histories.push_back(std::move(h));
-  if (!histories.empty()) figures.push_back(history_figure(histories, out.string()));
-  std::printf("\nfigures (PNG, with their gnuplot scripts) in %s:\n", out.c_str());
-  for (const auto& f : figures) std::printf("  %s\n", fs::path(f).filename().c_str());
-
-  // 6. The generated documents.
-  if (!options.report_path.empty()) {
-    const std::string md = report.markdown(
-        "Validation report", "Generated by `make demo` (`granflow demo --report`), granflow " +
-                                 io::granflow_version() + ", from the shipped data in `data/`. Do not edit: rerun.");
-    io::write_atomically(options.report_path, [&](const std::string& temporary) {
-      std::ofstream file(temporary);
-      file << md;
-      if (!file) throw Error("demo: cannot write " + options.report_path);
-    });
-    std::printf("report: %s\n", options.report_path.c_str());
-  }
-  if (!options.readme_path.empty()) {
-    replace_generated_block(options.readme_path, "validation summary",
-                            summary_table(in_sample, training, held_out_rows, held_out));
-    std::printf("summary table: %s\n", options.readme_path.c_str());
-  }
+  Demo demo(data_folder());
+  demo.describe_data();
+  demo.fit_both_measures();
+  demo.validate();
+  demo.draw_figures(fs::absolute("granflow-demo"));
+  demo.write_documents(options);
 }
 
 }  // namespace
