@@ -58,7 +58,28 @@ MomentumBalance::MomentumBalance(MomentumBalanceSpec spec) : spec_(std::move(spe
   set_phi(Eigen::VectorXd::Constant(g.cells(), spec_.cell_laws[0].p.phi_max));
 }
 
+namespace {
+
+// The mean of two forms: a face's tangential gradient from the two cells beside it.
+GradientForm mean_form(const GradientForm& a, const GradientForm& b) {
+  GradientForm m;
+  for (int i = 0; i < a.n; ++i) m.add(a.cell[i], 0.5 * a.w[i]);
+  for (int i = 0; i < b.n; ++i) m.add(b.cell[i], 0.5 * b.w[i]);
+  return m;
+}
+
+}  // namespace
+
 void MomentumBalance::build_faces() {
+  std::vector<GradientForm> gy, gz;
+  cell_gradient_forms(gy, gz);
+  faces_.clear();
+  face_laws_.clear();
+  add_y_faces(gz);
+  add_z_faces(gy);
+}
+
+void MomentumBalance::cell_gradient_forms(std::vector<GradientForm>& gy, std::vector<GradientForm>& gz) const {
   const auto& g = spec_.grid;
   const int ny = g.ny(), nz = g.nz();
   const double H = g.height;
@@ -73,7 +94,8 @@ void MomentumBalance::build_faces() {
     if (c_minus >= 0) f.add(c_minus, -1.0 / dx);
     return f;
   };
-  std::vector<GradientForm> gy(g.cells()), gz(g.cells());
+  gy.assign(g.cells(), GradientForm{});
+  gz.assign(g.cells(), GradientForm{});
   for (int j = 0; j < ny; ++j) {
     for (int k = 0; k < nz; ++k) {
       int c = g.index(j, k);
@@ -108,14 +130,11 @@ void MomentumBalance::build_faces() {
       gz[c] = centred(cw, zw, ce, ze);
     }
   }
-  auto mean_form = [](const GradientForm& a, const GradientForm& b) {
-    GradientForm m;
-    for (int i = 0; i < a.n; ++i) m.add(a.cell[i], 0.5 * a.w[i]);
-    for (int i = 0; i < b.n; ++i) m.add(b.cell[i], 0.5 * b.w[i]);
-    return m;
-  };
-  faces_.clear();
-  face_laws_.clear();
+}
+
+void MomentumBalance::add_y_faces(const std::vector<GradientForm>& gz) {
+  const auto& g = spec_.grid;
+  const int ny = g.ny(), nz = g.nz();
   const auto& laws = spec_.cell_laws;
   // y-faces: the base (j = 0) and the interior faces; the surface carries no stress.
   for (int j = 0; j < ny; ++j) {
@@ -142,6 +161,12 @@ void MomentumBalance::build_faces() {
       faces_.push_back(f);
     }
   }
+}
+
+void MomentumBalance::add_z_faces(const std::vector<GradientForm>& gy) {
+  const auto& g = spec_.grid;
+  const int ny = g.ny(), nz = g.nz();
+  const auto& laws = spec_.cell_laws;
   // z-faces: interior ones and no-slip walls.
   for (int j = 0; j < ny; ++j) {
     for (int k = 0; k <= nz; ++k) {

@@ -107,7 +107,13 @@ class MomentumBalance {
   Eigen::VectorXd phi_from_flow(const double* u) const;
 
  private:
+  // The faces with their gradient forms: the cell-centred gradients ∂u/∂y and ∂u/∂z as forms
+  // (the tangential parts of the faces), then the y-faces (base and interior) and the z-faces
+  // (interior and no-slip walls).
   void build_faces();
+  void cell_gradient_forms(std::vector<GradientForm>& gy, std::vector<GradientForm>& gz) const;
+  void add_y_faces(const std::vector<GradientForm>& gz);
+  void add_z_faces(const std::vector<GradientForm>& gy);
   MomentumBalanceSpec spec_;
   std::vector<ViscousFace> faces_;
   std::vector<LocalRheology> face_laws_;
