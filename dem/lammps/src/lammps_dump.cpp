@@ -174,26 +174,37 @@ std::vector<LammpsDumpFrameIndex> index_lammps_dump(const std::string& path) {
   return frames;
 }
 
-MeasurementFrame read_lammps_frame(const io::Scene& scene, const LammpsDumpFrameIndex& particles,
-                                   const LammpsDumpFrameIndex* contacts) {
+namespace {
+
+// The atoms of a particles frame: the flowing ones into the frame (sorted by id, with their
+// sidewall contacts when the dump has the wall columns), the base ones by position; every atom by
+// id, for the pair contacts.
+struct FrameAtoms {
+  struct Atom {
+    int type = 0;
+    std::size_t index = 0;  // into the frame (flowing) or base_position
+  };
+  MeasurementFrame frame;
+  std::map<std::int64_t, Atom> by_id;
+  std::vector<Vec3> base_position;
+  std::int64_t step = 0;
+};
+
+FrameAtoms read_frame_atoms(const io::Scene& scene, const LammpsDumpFrameIndex& particles, bool walls) {
   FrameHeader header;
   DumpLines lines = open_frame(particles, header);
   const Columns col(header.columns, lines.where());
   const std::size_t c_id = col.at("id"), c_type = col.at("type"), c_x = col.at("x"), c_y = col.at("y"),
                     c_z = col.at("z"), c_vx = col.at("vx"), c_vy = col.at("vy"), c_vz = col.at("vz"),
                     c_d = col.at("diameter"), c_m = col.at("mass");
-  const bool walls = contacts != nullptr;
   std::size_t c_wall[8] = {};
   if (walls)
     for (int k = 0; k < 8; ++k) c_wall[k] = col.at(wall_column(k + 1));
 
-  // Every atom by id: flowing index, or base position.
-  struct Atom {
-    int type = 0;
-    std::size_t index = 0;  // into the frame (flowing) or base_position
-  };
-  std::map<std::int64_t, Atom> atoms;
-  std::vector<Vec3> base_position;
+  FrameAtoms out;
+  out.step = header.step;
+  auto& atoms = out.by_id;
+  auto& base_position = out.base_position;
   struct Row {
     std::int64_t id;
     Vec3 x, v, wall_force, wall_point;
@@ -230,7 +241,7 @@ MeasurementFrame read_lammps_frame(const io::Scene& scene, const LammpsDumpFrame
                 std::to_string(scene.particles.count));
   std::sort(flowing.begin(), flowing.end(), [](const Row& a, const Row& b) { return a.id < b.id; });
 
-  MeasurementFrame frame;
+  MeasurementFrame& frame = out.frame;
   frame.time = static_cast<double>(header.step) * scene.run.dt;
   frame.length = scene.channel.length;
   frame.width = scene.channel.width;
@@ -248,13 +259,22 @@ MeasurementFrame read_lammps_frame(const io::Scene& scene, const LammpsDumpFrame
                                 false,
                                 true});
   }
-  if (!contacts) return frame;
+  return out;
+}
+
+// The pair contacts of the same step: each pair once, its force on the flowing particle, the
+// branch vector to its partner's nearest periodic image.
+void add_pair_contacts(FrameAtoms& atoms_of, const io::Scene& scene, const LammpsDumpFrameIndex& contacts) {
 
   FrameHeader ch;
-  DumpLines clines = open_frame(*contacts, ch);
-  if (ch.kind != LammpsDumpKind::contacts || ch.step != header.step)
-    throw Error(contacts->path + ":" + std::to_string(contacts->line) + ": not the contacts frame of step " +
-                std::to_string(header.step));
+  DumpLines clines = open_frame(contacts, ch);
+  const auto& atoms = atoms_of.by_id;
+  const auto& base_position = atoms_of.base_position;
+  MeasurementFrame& frame = atoms_of.frame;
+  std::vector<double> v;
+  if (ch.kind != LammpsDumpKind::contacts || ch.step != atoms_of.step)
+    throw Error(contacts.path + ":" + std::to_string(contacts.line) + ": not the contacts frame of step " +
+                std::to_string(atoms_of.step));
   const Columns cc(ch.columns, clines.where());
   const std::size_t c_i = cc.at("c_contact_ids[1]"), c_j = cc.at("c_contact_ids[2]");
   std::size_t c_f[6];
@@ -267,12 +287,12 @@ MeasurementFrame read_lammps_frame(const io::Scene& scene, const LammpsDumpFrame
     auto ai = atoms.find(i), aj = atoms.find(j);
     if (ai == atoms.end() || aj == atoms.end())
       throw Error(clines.where() + ": contact " + std::to_string(i) + "–" + std::to_string(j) +
-                  " names an atom that is not in the particles frame of step " + std::to_string(header.step));
+                  " names an atom that is not in the particles frame of step " + std::to_string(atoms_of.step));
     const std::uint64_t key = static_cast<std::uint64_t>(std::min(i, j)) << 32 | static_cast<std::uint64_t>(std::max(i, j));
     if (!seen.insert(key).second) continue;
     // Force on atom i: normal (fx fy fz) + tangential (p1 p2 p3).
     Vec3 f{v[c_f[0]] + v[c_f[3]], v[c_f[1]] + v[c_f[4]], v[c_f[2]] + v[c_f[5]]};
-    Atom a = ai->second, b = aj->second;
+    FrameAtoms::Atom a = ai->second, b = aj->second;
     if (a.type == 2 && b.type == 2) continue;  // base–base pairs carry no force (excluded)
     if (a.type == 2) {                          // record a base contact from its flowing particle
       std::swap(a, b);
@@ -284,7 +304,16 @@ MeasurementFrame read_lammps_frame(const io::Scene& scene, const LammpsDumpFrame
     branch.x -= L * std::round(branch.x / L);  // nearest periodic image
     frame.contacts.push_back({f, branch, xi, b.type == 1});
   }
-  return frame;
+}
+
+
+}  // namespace
+
+MeasurementFrame read_lammps_frame(const io::Scene& scene, const LammpsDumpFrameIndex& particles,
+                                   const LammpsDumpFrameIndex* contacts) {
+  FrameAtoms atoms = read_frame_atoms(scene, particles, contacts != nullptr);
+  if (contacts) add_pair_contacts(atoms, scene, *contacts);
+  return std::move(atoms.frame);
 }
 
 std::map<std::int64_t, LammpsDumpStep> index_lammps_dump_steps(const std::vector<std::string>& paths) {
