@@ -2,12 +2,79 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 #include "lattices.hpp"
 
 namespace granflow::dem {
 namespace {
 
 using testing::add_particle;
+
+// The one-frame rule the cut-off replaced, for comparison: the first local minimum after the peak
+// of a three-bin moving average of g(r).
+double first_local_minimum(const InLayerPairDistribution& d) {
+  const auto& g = d.g;
+  std::vector<double> smooth(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    double s = g[i];
+    int n = 1;
+    if (i > 0) s += g[i - 1], ++n;
+    if (i + 1 < g.size()) s += g[i + 1], ++n;
+    smooth[i] = s / n;
+  }
+  std::size_t peak = std::size_t(std::max_element(smooth.begin(), smooth.end()) - smooth.begin());
+  for (std::size_t i = peak + 1; i + 1 < smooth.size(); ++i)
+    if (smooth[i] <= smooth[i - 1] && smooth[i] < smooth[i + 1]) return d.r[i];
+  return NAN;
+}
+
+// A few layers of one kind stacked 1 d apart in y (not neighbours of each other), as one frame.
+template <class Make>
+MeasurementFrame stack(int layers, Make&& make) {
+  MeasurementFrame f;
+  for (int l = 0; l < layers; ++l) {
+    MeasurementFrame one = make(1.0 + l);
+    f.length = one.length, f.width = one.width;
+    for (std::size_t j = 0; j < one.size(); ++j) add_particle(f, one.position[j]);
+  }
+  return f;
+}
+
+// The cut-off on dense layers with thermal noise, six seeds each: a hexagonal layer (σ = 0.08 d)
+// and a disordered one (overlaps removed from random discs at area fraction 0.72, σ = 0.03 d),
+// four layers of 20 d × 18–20 d stacked as one frame of ≈ 1300–1600 particles. The cut-off
+// lands in [1.3, 1.5] d and stays within a narrow band; the one-frame first local minimum
+// scatters far more on the disordered layer.
+TEST(Q6, CutoffIsTheCentreOfTheTroughOfTheSmoothedPairDistribution) {
+  for (int kind = 0; kind < 2; ++kind) {
+    double lo = INFINITY, hi = -INFINITY, old_lo = INFINITY, old_hi = -INFINITY;
+    for (unsigned seed = 1; seed <= 6; ++seed) {
+      std::mt19937_64 rng(seed);
+      MeasurementFrame f =
+          kind == 0 ? stack(4, [&](double y) { return testing::noisy_hexagonal_layer(20.0, 20, y, 0.08, rng); })
+                    : stack(8, [&](double y) { return testing::disordered_dense_layer(20.0, 18.0, 330, y, 0.03, rng); });
+      auto d = in_layer_pair_distribution(f, 0.1);
+      double c = first_minimum(d), old = first_local_minimum(d);
+      std::printf("%s seed %u: cut-off %.3f, first local minimum %.3f\n", kind ? "disordered" : "hexagonal", seed, c, old);
+      EXPECT_GE(c, 1.3);
+      EXPECT_LE(c, 1.5);
+      lo = std::min(lo, c), hi = std::max(hi, c), old_lo = std::min(old_lo, old), old_hi = std::max(old_hi, old);
+    }
+    EXPECT_LT(hi - lo, kind == 0 ? 0.03 : 0.08) << kind;
+    if (kind == 1) EXPECT_GT(old_hi - old_lo, hi - lo);
+  }
+}
+
+TEST(Q6, CutoffWindowScalesWithTheDiameter) {
+  std::mt19937_64 rng(5);
+  MeasurementFrame f = testing::noisy_hexagonal_layer(20.0, 20, 1.0, 0.08, rng);
+  double c1 = first_minimum(in_layer_pair_distribution(f, 0.1));
+  for (auto& x : f.position) x.x *= 2.0, x.y *= 2.0, x.z *= 2.0;
+  f.length *= 2.0, f.width *= 2.0;
+  EXPECT_NEAR(first_minimum(in_layer_pair_distribution(f, 0.2, 5.0, 0.04), 2.0), 2.0 * c1, 1e-9);
+}
 
 TEST(Q6, PerfectHexagonalLayerGivesOneWhereverItSits) {
   for (double x0 : {0.0, 0.37, 0.81}) {

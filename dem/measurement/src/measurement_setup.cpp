@@ -15,8 +15,12 @@ MeasurementSetup measurement_setup(const io::Scene& scene, const MeasurementFram
     setup.q6_cutoff = scene.measure.q6_cutoff;
     setup.q6_cutoff_source = "scene";
   } else {
-    setup.q6_cutoff = first_minimum(in_layer_pair_distribution(start, scene.measure.q6_layer_height));
-    setup.q6_cutoff_source = "first minimum of the in-layer g(r)";
+    // One frame is all there is when the bins are fixed (the accumulator needs the cut-off
+    // from the first sample on), so the rule reads the trough of a smoothed g(r), not its first dip.
+    const double d = scene.particles.diameter;
+    setup.q6_cutoff = first_minimum(
+        in_layer_pair_distribution(start, scene.measure.q6_layer_height, 2.5 * d, 0.02 * d), d);
+    setup.q6_cutoff_source = "centre of the trough of the smoothed in-layer g(r) in [1.15 d, 1.6 d]";
   }
   return setup;
 }

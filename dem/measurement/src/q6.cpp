@@ -87,21 +87,41 @@ InLayerPairDistribution in_layer_pair_distribution(const MeasurementFrame& frame
   return d;
 }
 
-double first_minimum(const InLayerPairDistribution& distribution) {
+// S(r) = (1/|W(r)|) Σ_{r' ∈ W(r)} g(r'), W(r) = the bins within ±0.05 d of r. Over the window
+// [1.15 d, 1.6 d] with mean S̄, the cut-off is the depth-weighted centre of the trough,
+//   r_c = Σ r_i w_i / Σ w_i,  w_i = max(0, S̄ − S(r_i)),
+// which does not jump between the shallow dips of a broad minimum as its lowest bin does.
+double first_minimum(const InLayerPairDistribution& distribution, double diameter) {
   const auto& g = distribution.g;
+  const auto& r = distribution.r;
+  if (g.size() < 3) throw Error("q6: the in-layer g(r) has too few bins; set [measure] q6_cutoff");
+  const double dr = r[1] - r[0];
+  const long half = std::max(1L, std::lround(kCutoffSmoothing * diameter / dr));
   std::vector<double> smooth(g.size());
+  for (long i = 0; i < long(g.size()); ++i) {
+    double s = 0.0;
+    int n = 0;
+    for (long m = std::max(0L, i - half); m <= std::min(long(g.size()) - 1, i + half); ++m) s += g[std::size_t(m)], ++n;
+    smooth[std::size_t(i)] = s / n;
+  }
+  const double lo = kCutoffWindow[0] * diameter, hi = kCutoffWindow[1] * diameter;
+  double peak = 0.0, mean = 0.0, lowest = INFINITY;
+  int in_window = 0;
   for (std::size_t i = 0; i < g.size(); ++i) {
-    double s = g[i];
-    int n = 1;
-    if (i > 0) s += g[i - 1], ++n;
-    if (i + 1 < g.size()) s += g[i + 1], ++n;
-    smooth[i] = s / n;
+    if (r[i] < lo) peak = std::max(peak, smooth[i]);
+    else if (r[i] <= hi) mean += smooth[i], ++in_window, lowest = std::min(lowest, smooth[i]);
   }
-  std::size_t peak = static_cast<std::size_t>(std::max_element(smooth.begin(), smooth.end()) - smooth.begin());
-  for (std::size_t i = peak + 1; i + 1 < smooth.size(); ++i) {
-    if (smooth[i] <= smooth[i - 1] && smooth[i] < smooth[i + 1]) return distribution.r[i];
+  // No neighbour shell: nothing below the window stands above the trough.
+  if (in_window == 0 || peak <= lowest || !(mean / in_window > lowest))
+    throw Error("q6: the in-layer g(r) has no first peak before a trough in [1.15 d, 1.6 d]; set [measure] q6_cutoff");
+  mean /= in_window;
+  double sum_w = 0.0, sum_rw = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (r[i] < lo || r[i] > hi || smooth[i] >= mean) continue;
+    sum_w += mean - smooth[i];
+    sum_rw += r[i] * (mean - smooth[i]);
   }
-  throw Error("q6: the in-layer g(r) has no minimum after its first peak; set [measure] q6_cutoff");
+  return sum_rw / sum_w;
 }
 
 }  // namespace granflow::dem

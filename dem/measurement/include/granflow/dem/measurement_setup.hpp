@@ -2,7 +2,8 @@
 // What a profile measurement fixes on the state that starts it, whichever engine made the
 // particles (the native run_profiles and the LAMMPS dumps share it):
 //   bins   from the base top y = 0 up to the flow top (the highest particle surface) + bin_dy;
-//   q6     cut-off from the scene, or the first minimum of the in-layer g(r) of that state;
+//   q6     cut-off from the scene, or the centre of the trough of that state's smoothed in-layer
+//          g(r) in [1.15 d, 1.6 d] (first_minimum in q6.hpp);
 // and the coarse-graining options the scene asks for.
 #include <string>
 
@@ -16,7 +17,7 @@ namespace granflow::dem {
 struct MeasurementSetup {
   double bin_height = 0.0;
   double q6_cutoff = 0.0;
-  std::string q6_cutoff_source;  // "scene" or "first minimum of the in-layer g(r)"
+  std::string q6_cutoff_source;  // "scene" or "centre of the trough of the smoothed in-layer g(r) ..."
 };
 
 // The setup for a measurement that starts from `start` (its particles; contacts are not used).
