@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "../io/test_files.hpp"
 #include "lattices.hpp"
@@ -193,6 +194,50 @@ TEST(CoarseGrain, WallContactsGiveTheWallTractionsOfTheirContactPointsBin) {
   EXPECT_TRUE(fresh.finish().wall.at("shear_stress") == tau);
 }
 
+// A checkpoint of a set in progress written before Ψ2 and N_b were kept (no "psi2_sum",
+// "neighbour_sum") resumes with q6 as it was and the two diagnostics NaN; one that had not begun
+// loses nothing.
+TEST(CoarseGrain, CheckpointWithoutTheAnisotropySumsResumes) {
+  MeasurementFrame f = testing::hexagonal_layer(10.0, 8, 2.4, 0.3, 0.1);
+  BinGrid grid = BinGrid::make(10.0, f.width, 4.0, 1.0, f.width / 4, 0.05);
+  granflow::testing::ScratchFolder dir;
+  auto save_old = [&](const CrossSectionAccumulator& sums, const std::string& name) {
+    {
+      io::Hdf5Writer out(dir.file(name + "_now.h5"), "test", 1);
+      sums.save(out, "/set");
+      out.close();
+    }
+    io::Hdf5Reader now(dir.file(name + "_now.h5"), "test", 1);
+    io::Hdf5Writer old(dir.file(name + "_old.h5"), "test", 1);
+    old.attribute("/set", "samples", now.read_integer("/set", "samples"));
+    for (const std::string& sum : now.members("/set"))
+      if (sum != "psi2_sum" && sum != "neighbour_sum") old.write("/set/" + sum, now.read_doubles("/set/" + sum), 1);
+    old.close();
+  };
+  CrossSectionAccumulator acc(grid, options_for({"q6"}));
+  acc.add_sample(f);
+  const SetFields s = acc.finish();
+  EXPECT_NEAR(s.maps.at("q6_psi2")(2, 1), 0.0, 1e-9);
+  EXPECT_NEAR(s.maps.at("q6_in_layer_neighbours")(2, 1), 6.0, 1e-12);
+  save_old(acc, "set");
+  CrossSectionAccumulator resumed(grid, options_for({"q6"}));
+  resumed.load(io::Hdf5Reader(dir.file("set_old.h5"), "test", 1), "/set");
+  const SetFields without = resumed.finish();
+  // Equal where defined, NaN in the same (empty) bins.
+  auto same = [](const io::SectionMap& a, const io::SectionMap& b) {
+    return (a.array().isNaN() == b.array().isNaN()).all() &&
+           (a.array().isNaN().select(0.0, a.array() - b.array())).abs().maxCoeff() < 1e-12;
+  };
+  EXPECT_TRUE(same(without.maps.at("q6"), s.maps.at("q6")));
+  EXPECT_TRUE(without.maps.at("q6_psi2").array().isNaN().all());
+  EXPECT_TRUE(without.maps.at("q6_in_layer_neighbours").array().isNaN().all());
+  save_old(CrossSectionAccumulator(grid, options_for({"q6"})), "empty");
+  CrossSectionAccumulator fresh(grid, options_for({"q6"}));
+  fresh.load(io::Hdf5Reader(dir.file("empty_old.h5"), "test", 1), "/set");
+  fresh.add_sample(f);
+  EXPECT_TRUE(same(fresh.finish().maps.at("q6_in_layer_neighbours"), s.maps.at("q6_in_layer_neighbours")));
+}
+
 TEST(CoarseGrain, SegmentFractionsSumToOneInsideTheGrid) {
   BinGrid grid = BinGrid::make(10.0, 6.0, 10.0, 0.5, 0.3, 0.05);
   std::mt19937_64 rng(5);
@@ -254,6 +299,78 @@ TEST(CoarseGrain, RandomLayersSitAtTheNoiseFloors) {
   }
   // 16× the samples: q6 falls by √16 = 4 (ratio ±30 %: it is a ratio of two noisy means).
   EXPECT_NEAR(q6_at[0] / q6_at[1], 4.0, 1.2);
+}
+
+// The anisotropy diagnostics on realistic layers, two sets of one kind stacked 1 d apart in y
+// (bins 1 d high, so each layer fills its own row), cut-off 1.4 d, 16 samples of fresh frames:
+// the bulk means of q6, ψ2 and n_b over the rows' bins away from the walls.
+struct OrderReading {
+  double q6 = 0, psi2 = 0, neighbours = 0;
+};
+template <class Make>
+OrderReading read_order(Make&& make, double length, double width, double dz, bool wall_column) {
+  BinGrid grid = BinGrid::make(length, width, 4.0, 1.0, dz, 0.05);
+  CoarseGrainOptions o = options_for({"q6"});
+  o.q6_rule = {1.4, 0.1};
+  CrossSectionAccumulator acc(grid, o);
+  for (int s = 0; s < 16; ++s) {
+    MeasurementFrame f;
+    for (double y : {1.5, 2.5}) {
+      MeasurementFrame one = make(y);
+      f.length = one.length, f.width = one.width;
+      for (std::size_t j = 0; j < one.size(); ++j) add_particle(f, one.position[j]);
+    }
+    acc.add_sample(f);
+  }
+  SetFields set = acc.finish();
+  OrderReading r;
+  int n = 0;
+  for (std::size_t i : {1, 2})
+    for (std::size_t k = 0; k < grid.nz; ++k) {
+      if (wall_column ? k != 0 : (k == 0 || k + 1 == grid.nz)) continue;
+      r.q6 += set.maps.at("q6")(i, k);
+      r.psi2 += set.maps.at("q6_psi2")(i, k);
+      r.neighbours += set.maps.at("q6_in_layer_neighbours")(i, k);
+      ++n;
+    }
+  r.q6 /= n, r.psi2 /= n, r.neighbours /= n;
+  return r;
+}
+
+// Ordered means q6 high AND ψ2 low AND n_b ≥ 4.5 (docs/physics.md "Bond-orientational order q6").
+bool hexagonally_ordered(const OrderReading& r) { return r.q6 > 0.5 && r.psi2 < 0.2 && r.neighbours >= 4.5; }
+
+TEST(CoarseGrain, AnisotropyTellsHexagonalOrderFromStringsWallsAndDisorder) {
+  std::mt19937_64 rng(11);
+  // A hexagonal layer with thermal noise σ = 0.06 d.
+  OrderReading hex = read_order([&](double y) { return testing::noisy_hexagonal_layer(20.0, 20, y, 0.06, rng); }, 20.0,
+                                20 * std::sqrt(3.0) / 2.0 + 2.0, (20 * std::sqrt(3.0) / 2.0 + 2.0) / 6, false);
+  // Strings along x 1.7 d apart (no bonds between them).
+  OrderReading strings =
+      read_order([&](double y) { return testing::string_layer(20.0, 18.0, 1.7, y, 0.05, rng); }, 20.0, 18.0, 3.0, false);
+  // A dense disordered layer (area fraction 0.72).
+  OrderReading disordered = read_order(
+      [&](double y) { return testing::disordered_dense_layer(20.0, 18.0, 330, y, 0.03, rng); }, 20.0, 18.0, 3.0, false);
+  // The same against a flat wall: the wall row's particles, in the first 1 d column.
+  OrderReading wall = read_order(
+      [&](double y) { return testing::disordered_layer_at_a_wall(20.0, 18.0, 310, y, 0.03, rng); }, 20.0, 18.0, 1.0, true);
+  for (auto [name, r] : {std::pair{"hexagonal", hex}, {"strings", strings}, {"disordered", disordered}, {"wall", wall}})
+    std::printf("%-10s q6 %.3f  psi2 %.3f  n_b %.2f\n", name, r.q6, r.psi2, r.neighbours);
+  EXPECT_GT(hex.q6, 0.7);
+  EXPECT_LT(hex.psi2, 0.1);
+  EXPECT_NEAR(hex.neighbours, 6.0, 0.3);
+  EXPECT_GT(strings.q6, 0.5);
+  EXPECT_GT(strings.psi2, 0.8);
+  EXPECT_NEAR(strings.neighbours, 2.0, 0.3);
+  EXPECT_LT(disordered.q6, 0.15);
+  EXPECT_LT(disordered.psi2, 0.15);
+  EXPECT_GT(wall.q6, 0.3);
+  EXPECT_GE(wall.neighbours, 3.0);
+  EXPECT_LE(wall.neighbours, 4.2);
+  EXPECT_TRUE(hexagonally_ordered(hex));
+  EXPECT_FALSE(hexagonally_ordered(strings));
+  EXPECT_FALSE(hexagonally_ordered(disordered));
+  EXPECT_FALSE(hexagonally_ordered(wall));
 }
 
 }  // namespace

@@ -105,7 +105,7 @@ inline MeasurementFrame string_layer(double length, double width, double gap, do
 }
 
 // A disordered layer against a flat wall at z = −W/2: the wall layer is a row of touching discs
-// at z = −W/2 + 1/2 (spacing 1, noise sigma), the rest a dense disordered layer behind it.
+// at z = −W/2 + 1/2 (spacing 1, noise 0.1 d along x), the rest a dense disordered layer behind it.
 inline MeasurementFrame disordered_layer_at_a_wall(double length, double width, int n, double y, double sigma,
                                                    std::mt19937_64& rng) {
   MeasurementFrame f;
@@ -113,8 +113,9 @@ inline MeasurementFrame disordered_layer_at_a_wall(double length, double width, 
   f.width = width;
   std::normal_distribution<double> noise(0.0, sigma);
   const double z_row = -0.5 * width + 0.5;
+  std::normal_distribution<double> row_noise(0.0, 0.1);  // the wall row is layered, not a crystal
   for (int c = 0; c < int(length); ++c)
-    add_particle(f, {std::fmod(c + 0.5 * noise(rng) + length, length), y, z_row + std::abs(noise(rng))});
+    add_particle(f, {std::fmod(c + row_noise(rng) + length, length), y, z_row + std::abs(noise(rng))});
   const std::size_t row = f.size();
   std::uniform_real_distribution<double> ux(0.0, length), uz(z_row + 1.0, 0.5 * width - 0.5);
   for (int i = 0; i < n; ++i) add_particle(f, {ux(rng), y, uz(rng)});

@@ -63,7 +63,9 @@ TEST(Q6, CutoffIsTheCentreOfTheTroughOfTheSmoothedPairDistribution) {
       lo = std::min(lo, c), hi = std::max(hi, c), old_lo = std::min(old_lo, old), old_hi = std::max(old_hi, old);
     }
     EXPECT_LT(hi - lo, kind == 0 ? 0.03 : 0.08) << kind;
-    if (kind == 1) EXPECT_GT(old_hi - old_lo, hi - lo);
+    if (kind == 1) {
+      EXPECT_GT(old_hi - old_lo, hi - lo);
+    }
   }
 }
 

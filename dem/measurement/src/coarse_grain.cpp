@@ -88,6 +88,9 @@ void CrossSectionAccumulator::reset() {
   psi_samples_.assign(nq, 0.0);
   with_neighbours_.assign(nq, 0.0);
   without_neighbours_.assign(nq, 0.0);
+  psi2_sum_.assign(nq, 0.0);
+  neighbour_sum_.assign(nq, 0.0);
+  anisotropy_complete_ = true;
   fine_counts_.assign(needs_.fine ? grid_.n_fine * grid_.nz : 0, 0.0);
 }
 
@@ -166,20 +169,25 @@ void CrossSectionAccumulator::add_order(const MeasurementFrame& frame) {
   // ψ_j = (1/N_j) Σ_k e_jk, and the bin mean Ψ = (1/n) Σ_j ψ_j over its n particles with bonds.
   std::vector<InLayerBond> bonds = in_layer_bonds(frame, options_.q6_rule);
   std::vector<std::complex<double>> psi(frame.size());
+  // The same for the bond anisotropy: ψ2_j = (1/N_j) Σ_k exp(2iθ_jk), Ψ2 = (1/n) Σ_j ψ2_j.
+  std::vector<std::complex<double>> psi2(frame.size());
   std::vector<double> bonds_of(frame.size(), 0.0);
   for (const InLayerBond& b : bonds) {
     psi[b.j] += b.e, psi[b.k] += b.e;
+    psi2[b.j] += b.e2, psi2[b.k] += b.e2;
     bonds_of[b.j] += 1.0, bonds_of[b.k] += 1.0;
   }
-  std::vector<std::complex<double>> psi_bin(n);
+  std::vector<std::complex<double>> psi_bin(n), psi2_bin(n);
   std::vector<double> with(n, 0.0), without(n, 0.0), random_bond_variance(n, 0.0);
   for (std::size_t p = 0; p < frame.size(); ++p) {
     if (bin[p] == none) continue;
+    neighbour_sum_[bin[p]] += bonds_of[p];  // N_b counts every particle of the bin, 0 included
     if (bonds_of[p] == 0.0) {
       without[bin[p]] += 1.0;
       continue;
     }
     psi_bin[bin[p]] += psi[p] / bonds_of[p];
+    psi2_bin[bin[p]] += psi2[p] / bonds_of[p];
     with[bin[p]] += 1.0;
   }
   // The noise floor of q6_local: if every bond had a random orientation, bond b = (j, k) would add
@@ -200,6 +208,7 @@ void CrossSectionAccumulator::add_order(const MeasurementFrame& frame) {
     if (with[b] == 0.0) continue;
     std::complex<double> Psi = psi_bin[b] / with[b];  // Ψ = the bin's mean ψ of this sample
     psi_sum_[b] += Psi;
+    psi2_sum_[b] += psi2_bin[b] / with[b];  // Ψ2 of this sample
     psi_abs_sum_[b] += std::abs(Psi);
     psi_abs2_sum_[b] += std::norm(Psi);
     psi_random_variance_[b] += random_bond_variance[b] / (with[b] * with[b]);
@@ -347,20 +356,23 @@ std::map<std::string, io::SectionMap> CrossSectionAccumulator::finish_wall_tract
 }
 
 // The coherent q6 = |ΣΨ| / S and local q6 = Σ|Ψ| / S, the fraction left out for want of in-layer
-// neighbours, and each estimator's random-phase floor.
+// neighbours, and each estimator's random-phase floor; beside them the bond anisotropy
+// ψ2 = |ΣΨ2| / S and the mean number of in-layer neighbours n_b = Σ N_bj / (particles counted).
 void CrossSectionAccumulator::finish_order(std::map<std::string, io::SectionMap>& f) const {
   const std::size_t ny = grid_.ny, nz = grid_.nz;
   io::SectionMap q6 = empty_map(), q6_local = empty_map(), excluded = empty_map(), floor_q6 = empty_map(),
-                 floor_local = empty_map();
+                 floor_local = empty_map(), psi2 = empty_map(), neighbours = empty_map();
   for (std::size_t i = 0; i < ny; ++i) {
     for (std::size_t k = 0; k < nz; ++k) {
       std::size_t b = index(i, k);
       double counted = with_neighbours_[b] + without_neighbours_[b];
       if (counted > 0.0) excluded(i, k) = without_neighbours_[b] / counted;
+      if (counted > 0.0 && anisotropy_complete_) neighbours(i, k) = neighbour_sum_[b] / counted;
       double Sq = psi_samples_[b];
       if (Sq == 0.0) continue;
       q6(i, k) = std::abs(psi_sum_[b] / Sq);
       q6_local(i, k) = psi_abs_sum_[b] / Sq;
+      if (anisotropy_complete_) psi2(i, k) = std::abs(psi2_sum_[b] / Sq);
       // Random-phase floors: the mean modulus of a sum of many independent random phasors with
       // E|Z|² = σ² is √(πσ²/4) (Rayleigh). For q6_local σ² is the random-bond variance of Ψ
       // (add_order); for the coherent q6, σ² = ⟨|Ψ|²⟩/S over the set's S samples.
@@ -373,6 +385,8 @@ void CrossSectionAccumulator::finish_order(std::map<std::string, io::SectionMap>
   f["q6_excluded_fraction"] = excluded;
   f["q6_noise_floor"] = floor_q6;
   f["q6_local_noise_floor"] = floor_local;
+  f["q6_psi2"] = psi2;
+  f["q6_in_layer_neighbours"] = neighbours;
 }
 
 // Particles per unit volume in the fine y bins.
@@ -413,6 +427,8 @@ void CrossSectionAccumulator::for_each_sum(Self& a, Visit&& visit) {
   visit("psi_samples", a.psi_samples_.data(), a.psi_samples_.size(), 1);
   visit("with_neighbours", a.with_neighbours_.data(), a.with_neighbours_.size(), 1);
   visit("without_neighbours", a.without_neighbours_.data(), a.without_neighbours_.size(), 1);
+  visit("psi2_sum", flat(a.psi2_sum_), a.psi2_sum_.size(), 2);
+  visit("neighbour_sum", a.neighbour_sum_.data(), a.neighbour_sum_.size(), 1);
   visit("fine_counts", a.fine_counts_.data(), a.fine_counts_.size(), 1);
 }
 
@@ -422,6 +438,7 @@ void CrossSectionAccumulator::save(io::Hdf5Writer& out, const std::string& group
     // A set resumed from a checkpoint without wall sums has only part of them: none are written,
     // so that a later resume knows it too.
     if (std::string(name) == "wall_traction" && !wall_complete_) return;
+    if ((std::string(name) == "psi2_sum" || std::string(name) == "neighbour_sum") && !anisotropy_complete_) return;
     out.write(group + "/" + name, std::vector<double>(data, data + rows * cols), cols);
   });
 }
@@ -434,6 +451,11 @@ void CrossSectionAccumulator::load(const io::Hdf5Reader& in, const std::string& 
       // A checkpoint from before the wall tractions were kept: a set it had begun lacks them, one
       // that had not begun (no samples yet) starts them with its first sample.
       wall_complete_ = rows == 0 || samples_ == 0;
+      return;
+    }
+    if ((std::string(name) == "psi2_sum" || std::string(name) == "neighbour_sum") && !in.has(group + "/" + name)) {
+      // A checkpoint from before Ψ2 and N_b were kept: a set it had begun writes them as NaN.
+      anisotropy_complete_ = anisotropy_complete_ && (rows == 0 || samples_ == 0);
       return;
     }
     std::vector<double> values = in.read_doubles(group + "/" + name);

@@ -42,7 +42,9 @@ std::vector<InLayerBond> in_layer_bonds(const MeasurementFrame& frame, const InL
   std::vector<InLayerBond> bonds;
   const double cutoff2 = rule.cutoff * rule.cutoff;
   for_each_in_layer_pair(frame, rule.layer_height, [&](std::size_t j, std::size_t k, double dx, double dz) {
-    if (dx * dx + dz * dz < cutoff2) bonds.push_back({j, k, std::polar(1.0, 6.0 * std::atan2(dz, dx))});
+    if (dx * dx + dz * dz >= cutoff2) return;
+    const double theta = std::atan2(dz, dx);
+    bonds.push_back({j, k, std::polar(1.0, 6.0 * theta), std::polar(1.0, 2.0 * theta)});
   });
   return bonds;
 }

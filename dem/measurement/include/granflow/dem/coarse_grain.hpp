@@ -12,7 +12,10 @@
 //            shear_stress = σxy (= ρp g sin β ∫_y^H φ dy′ with frictionless walls: positive)
 //   γ̇      = ∂v̄x/∂y (central differences; forward as in the paper on request),  I = γ̇ d/√(P/ρp)
 //   q6     = |⟨Ψ⟩|, q6_local = ⟨|Ψ|⟩ over samples, Ψ = the bin's mean ψ6 of particles with
-//            in-layer neighbours (see q6.hpp); n(y) from centroids in fine bins.
+//            in-layer neighbours (see q6.hpp); beside them, from the same bonds,
+//   q6_psi2 = |⟨Ψ2⟩|, Ψ2 = the bin's mean ψ2_j = (1/N_bj) Σ_k exp(2iθ_jk)   (bond alignment)
+//   q6_in_layer_neighbours = n_b = ⟨N_bj⟩ over all the bin's particles (none: 0 neighbours);
+//            n(y) from centroids in fine bins.
 // With the stress, the tractions the particles exert on each sidewall, from the wall contacts
 // themselves, per y bin of their contact points (columns: the wall at z = −Lz/2, at z = +Lz/2):
 //   τw = −Σ_c f_c,x / (S Lx Δy)   (the wall's resistance to downslope flow: positive),
@@ -114,6 +117,9 @@ class CrossSectionAccumulator {
   std::vector<std::complex<double>> psi_sum_;          // Σ_samples Ψ
   std::vector<double> psi_abs_sum_, psi_abs2_sum_, psi_random_variance_;
   std::vector<double> psi_samples_, with_neighbours_, without_neighbours_;
+  std::vector<std::complex<double>> psi2_sum_;         // Σ_samples Ψ2
+  std::vector<double> neighbour_sum_;                  // Σ_samples Σ_j N_bj over the bin's particles
+  bool anisotropy_complete_ = true;                    // false: the set started before Ψ2 and N_b were kept
   std::vector<double> fine_counts_;
 };
 

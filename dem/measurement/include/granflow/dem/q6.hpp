@@ -18,10 +18,11 @@ struct InLayerNeighbourRule {
   double layer_height = 0.1;  // |Δy| below this
 };
 
-// An in-layer bond j–k with e = exp(6iθ_jk) (the same for k–j, since θ_kj = θ_jk + π).
+// An in-layer bond j–k with e = exp(6iθ_jk) and e2 = exp(2iθ_jk) (the same for k–j, since
+// θ_kj = θ_jk + π).
 struct InLayerBond {
   std::size_t j, k;
-  std::complex<double> e;
+  std::complex<double> e, e2;
 };
 std::vector<InLayerBond> in_layer_bonds(const MeasurementFrame& frame, const InLayerNeighbourRule& rule);
 
