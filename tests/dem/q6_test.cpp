@@ -44,7 +44,8 @@ MeasurementFrame stack(int layers, Make&& make) {
 
 // The cut-off on dense layers with thermal noise, six seeds each: a hexagonal layer (σ = 0.08 d)
 // and a disordered one (overlaps removed from random discs at area fraction 0.72, σ = 0.03 d),
-// four layers of 20 d × 18–20 d stacked as one frame of ≈ 1300–1600 particles. The cut-off
+// layers of 20 d × 18–20 d stacked as one frame (4 hexagonal: 1600 particles; 8 disordered:
+// 2640). The cut-off
 // lands in [1.3, 1.5] d and stays within a narrow band; the one-frame first local minimum
 // scatters far more on the disordered layer.
 TEST(Q6, CutoffIsTheCentreOfTheTroughOfTheSmoothedPairDistribution) {
