@@ -20,6 +20,7 @@
 namespace {
 
 using ::granflow::testing::run_granflow;
+using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 
 TEST(EndToEnd, TinySceneThroughDemFitPredictValidate) {
@@ -34,7 +35,8 @@ TEST(EndToEnd, TinySceneThroughDemFitPredictValidate) {
   auto fit = run_granflow("fit " + profiles + " --measure continuum --fallback " GRANFLOW_SOURCE_DATA
                           "/rheology/mandal_khakhar_table1.json -o " + rheology);
   ASSERT_EQ(fit.exit_code, 0) << fit.output;
-  EXPECT_THAT(fit.output, HasSubstr("ordered: 0 bins, fewer than a fit needs (4): parameters from"));
+  // Too few ordered bins for a fit (how many depends on the q6 cut-off): the fallback's parameters.
+  EXPECT_THAT(fit.output, ContainsRegex("\nordered: [0-3] bins, fewer than a fit needs \\(4\\): parameters from"));
   auto predict = run_granflow("predict " + scene + " --rheology " + rheology + " --q6 " + profiles + " -o " + field);
   ASSERT_EQ(predict.exit_code, 0) << predict.output;
   EXPECT_TRUE(std::filesystem::exists(field));
