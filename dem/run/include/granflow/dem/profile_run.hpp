@@ -4,8 +4,8 @@
 // native engine (native_engine.hpp). It builds the channel (bumpy base, N particles) and settles
 // it untilted — or starts from a given settled state (options.settled: its particles, base,
 // contact histories and time; the model is the scene's), e.g. one bed that both engines flow from
-// (lammps_run.hpp). The q6 cut-off is the scene's value or the first minimum of the in-layer g(r)
-// of the first measured state; the run's history of kinetic energy and mass-averaged vx is
+// (lammps_run.hpp). The q6 cut-off is the scene's value or the centre of the trough of the smoothed
+// in-layer g(r) of the first measured state (measurement_setup.hpp); the run's history of kinetic energy and mass-averaged vx is
 // observed every observation_interval in the transient and at every sample in the sets.
 // Checkpoints (the whole simulation plus the measurement in progress) are written every
 // checkpoint_every of simulated time and at every stage end; a resumed run continues exactly
