@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 #include "../io/test_files.hpp"
 #include "lattices.hpp"
@@ -31,6 +32,23 @@ MeasurementFrame simple_cubic(double a, double L, int layers, double W, Vec3 shi
       for (int k = 0; k < int(W / a); ++k)
         add_particle(f, {i * a + shift.x, j * a + shift.y, -0.5 * W + k * a + shift.z}, 1.0, velocity);
   return f;
+}
+
+// Saves an accumulator as it is (NAME_now.h5) and as an older version wrote it, without the
+// sums named in `absent` (NAME_old.h5): the checkpoints a resume must still read.
+void save_now_and_without(const CrossSectionAccumulator& sums, const granflow::testing::ScratchFolder& dir,
+                          const std::string& name, const std::set<std::string>& absent) {
+  {
+    io::Hdf5Writer out(dir.file(name + "_now.h5"), "test", 1);
+    sums.save(out, "/set");
+    out.close();
+  }
+  io::Hdf5Reader now(dir.file(name + "_now.h5"), "test", 1);
+  io::Hdf5Writer old(dir.file(name + "_old.h5"), "test", 1);
+  old.attribute("/set", "samples", now.read_integer("/set", "samples"));
+  for (const std::string& sum : now.members("/set"))
+    if (!absent.count(sum)) old.write("/set/" + sum, now.read_doubles("/set/" + sum), 1);
+  old.close();
 }
 
 TEST(CoarseGrain, SimpleCubicVolumeFractionIsPiOverSix) {
@@ -154,17 +172,7 @@ TEST(CoarseGrain, WallContactsGiveTheWallTractionsOfTheirContactPointsBin) {
   granflow::testing::ScratchFolder dir;
   // Saves an accumulator as now (NAME_now.h5) and as before the wall sums were kept (NAME_old.h5).
   auto save_now_and_old = [&](const CrossSectionAccumulator& sums, const std::string& name) {
-    {
-      io::Hdf5Writer out(dir.file(name + "_now.h5"), "test", 1);
-      sums.save(out, "/set");
-      out.close();
-    }
-    io::Hdf5Reader now(dir.file(name + "_now.h5"), "test", 1);
-    io::Hdf5Writer old(dir.file(name + "_old.h5"), "test", 1);
-    old.attribute("/set", "samples", now.read_integer("/set", "samples"));
-    for (const std::string& sum : now.members("/set"))
-      if (sum != "wall_traction") old.write("/set/" + sum, now.read_doubles("/set/" + sum), 1);
-    old.close();
+    save_now_and_without(sums, dir, name, {"wall_traction"});
   };
   save_now_and_old(acc, "set");
   CrossSectionAccumulator resumed(grid, options_for({"stress_xz"}));
@@ -202,17 +210,7 @@ TEST(CoarseGrain, CheckpointWithoutTheAnisotropySumsResumes) {
   BinGrid grid = BinGrid::make(10.0, f.width, 4.0, 1.0, f.width / 4, 0.05);
   granflow::testing::ScratchFolder dir;
   auto save_old = [&](const CrossSectionAccumulator& sums, const std::string& name) {
-    {
-      io::Hdf5Writer out(dir.file(name + "_now.h5"), "test", 1);
-      sums.save(out, "/set");
-      out.close();
-    }
-    io::Hdf5Reader now(dir.file(name + "_now.h5"), "test", 1);
-    io::Hdf5Writer old(dir.file(name + "_old.h5"), "test", 1);
-    old.attribute("/set", "samples", now.read_integer("/set", "samples"));
-    for (const std::string& sum : now.members("/set"))
-      if (sum != "psi2_sum" && sum != "neighbour_sum") old.write("/set/" + sum, now.read_doubles("/set/" + sum), 1);
-    old.close();
+    save_now_and_without(sums, dir, name, {"psi2_sum", "neighbour_sum"});
   };
   CrossSectionAccumulator acc(grid, options_for({"q6"}));
   acc.add_sample(f);
