@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "granflow/continuum/nonlocal_flow_rule.hpp"
 #include "granflow/io/error.hpp"
 
 namespace granflow::continuum {
@@ -25,14 +26,16 @@ double GradientForm::operator()(const double* u) const {
   return g;
 }
 
-FaceFlux face_flux(double gn, double gt, double P, const LocalRheology& law, double epsilon, double d, double rho_p) {
+FaceFlux face_flux(double gn, double gt, double P, const LocalRheology& law, double epsilon, double d, double rho_p,
+                   double excess_fluidity) {
   FaceFlux f;
   const double s2 = gn * gn + gt * gt;
   const double s = std::sqrt(s2);                  // |γ̇|
   const double se = std::sqrt(s2 + epsilon * epsilon);  // |γ̇|_ε
   const double scale = d / std::sqrt(P / rho_p);   // I = |γ̇| d / √(P/ρp)
-  double mu, dmu_dI;
-  law.mu(s * scale, mu, dmu_dI);
+  // μ(I), or with a nonlocal excess fluidity Δ the flow rule's μ_Δ(I) at D = Δ d/√(P/ρp)
+  const NonlocalFriction friction = nonlocal_friction(s * scale, excess_fluidity * scale, law);
+  const double mu = friction.mu, dmu_dI = friction.slope;
   // τ = μ(I) P g_n / |γ̇|_ε
   f.tau = mu * P * gn / se;
   const double se3 = se * se * se;
@@ -218,30 +221,20 @@ void MomentumBalance::set_phi(const Eigen::VectorXd& phi) {
 
 FaceFlux MomentumBalance::flux(std::size_t i, const double* u) const {
   const ViscousFace& f = faces_[i];
-  if (face_fluidity_.empty())
-    return face_flux(f.normal(u), f.tangential(u), face_pressures_[i], face_laws_[f.law], epsilon_, spec_.d,
-                     spec_.rho_p);
-  // τ = P g_n / g_f: the flow rule γ̇ = μ g
-  const double gn = f.normal(u), gt = f.tangential(u), P = face_pressures_[i], g = face_fluidity_[i];
-  FaceFlux q;
-  q.tau = P * gn / g;
-  q.dtau_dgn = P / g;
-  q.shear_rate = std::sqrt(gn * gn + gt * gt);
-  q.I = q.shear_rate * spec_.d / std::sqrt(P / spec_.rho_p);
-  q.stress_ratio = q.shear_rate / g;
-  return q;
+  return face_flux(f.normal(u), f.tangential(u), face_pressures_[i], face_laws_[f.law], epsilon_, spec_.d, spec_.rho_p,
+                   face_excess_fluidity_.empty() ? 0.0 : face_excess_fluidity_[i]);
 }
 
-void MomentumBalance::set_fluidity(const Eigen::VectorXd& g_cells) {
-  face_fluidity_.clear();
-  if (g_cells.size() == 0) return;
-  if (g_cells.size() != size() || !(g_cells.minCoeff() > 0.0) || !g_cells.allFinite())
-    throw Error("continuum: the fluidity must be positive and finite in every cell", ErrorKind::internal);
-  face_fluidity_.resize(faces_.size());
+void MomentumBalance::set_excess_fluidity(const Eigen::VectorXd& excess_cells) {
+  face_excess_fluidity_.clear();
+  if (excess_cells.size() == 0) return;
+  if (excess_cells.size() != size() || !excess_cells.allFinite())
+    throw Error("continuum: the excess fluidity must be finite in every cell", ErrorKind::internal);
+  face_excess_fluidity_.resize(faces_.size());
   for (std::size_t i = 0; i < faces_.size(); ++i) {
     const ViscousFace& f = faces_[i];
-    face_fluidity_[i] = f.lower >= 0 && f.upper >= 0 ? 0.5 * (g_cells[f.lower] + g_cells[f.upper])
-                                                     : g_cells[f.lower >= 0 ? f.lower : f.upper];
+    face_excess_fluidity_[i] = f.lower >= 0 && f.upper >= 0 ? 0.5 * (excess_cells[f.lower] + excess_cells[f.upper])
+                                                            : excess_cells[f.lower >= 0 ? f.lower : f.upper];
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "granflow/continuum/anderson_acceleration.hpp"
 #include "granflow/continuum/screened_poisson.hpp"
 #include "granflow/io/error.hpp"
 
@@ -45,7 +46,8 @@ Eigen::VectorXd fluidity_saturation(const Eigen::VectorXd& mu, const Eigen::Vect
 
 namespace {
 
-// One pass of the field from μ and P of the current flow (and, for the dynamic form, g_old).
+// One pass of the field from μ and P of the current flow (and, for the dynamic form, g_old, the
+// fluidity the flow was solved with).
 Eigen::VectorXd fluidity_pass(const MomentumBalance& problem, const Eigen::VectorXd& mu, const NonlocalModel& model,
                               const Eigen::VectorXd& g_old) {
   const double d = problem.spec().d, rho_p = problem.spec().rho_p, Ad2 = model.amplitude * model.amplitude * d * d;
@@ -55,6 +57,7 @@ Eigen::VectorXd fluidity_pass(const MomentumBalance& problem, const Eigen::Vecto
   const FieldBoundary base =
       model.base == io::FluidityBase::no_fluidity ? FieldBoundary{FieldBoundaryKind::dirichlet, 0.0} : no_flux;
   const FieldBoundaries sides{base, no_flux, no_flux, no_flux};
+  if (model.amplitude == 0.0) return local_fluidity(mu, P, laws, d, rho_p);  // ξ = 0: g = g_loc, both forms
   if (model.form == io::NonlocalForm::steady) {
     const Eigen::VectorXd kappa = cooperativity(mu, laws, model.amplitude, d);
     if (!(kappa.maxCoeff() > 0.0))
@@ -79,44 +82,63 @@ Eigen::VectorXd fluidity_pass(const MomentumBalance& problem, const Eigen::Vecto
 NonlocalResult relax_to_nonlocal(MomentumBalance& problem, Eigen::VectorXd& u, const NonlocalModel& model,
                                  const ContinuationOptions& options, SolverStats& stats) {
   constexpr int kMaxIterations = 200;
-  constexpr double kRelaxation = 0.3;
+  constexpr int kAccelerationDepth = 5;
+  constexpr double kDamping = 0.5;
   constexpr double kStopped = 1e-9;  // the dynamic form's g fell this far below its start: at rest
   const double d = problem.spec().d, rho_p = problem.spec().rho_p;
   const std::vector<LocalRheology>& laws = problem.spec().cell_laws;
+  const Eigen::VectorXd& P = problem.pressure().at_cells;
   std::unique_ptr<KinsolSteadySolver> solver;
+  AndersonAcceleration acceleration(kAccelerationDepth, kDamping);
   NonlocalResult result;
-  Eigen::VectorXd g_old;
-  double g_start = 0.0;
+  result.excess = Eigen::VectorXd::Zero(u.size());  // the local state: solved with Δ = 0
+  double g_start = 0.0, last_change = HUGE_VAL;
   for (result.iterations = 1; result.iterations <= kMaxIterations; ++result.iterations) {
-    // μ and P of the current flow → g (the dynamic form starts from the local fluidity)
+    // The flow's μ and P → its local fluidity, the fluidity it was solved with, g_flow = g_loc + Δ,
+    // and the field's g (the dynamic form from g_flow, starting from the local fluidity).
     const Eigen::VectorXd mu = problem.cell_mean(u.data(), &FaceFlux::stress_ratio);
-    if (!g_old.size() && model.form == io::NonlocalForm::dynamic) {
-      g_old = local_fluidity(mu, problem.pressure().at_cells, laws, d, rho_p);
-      g_start = g_old.maxCoeff();
+    const Eigen::VectorXd g_loc = local_fluidity(mu, P, laws, d, rho_p);
+    const Eigen::VectorXd g_flow = g_loc + result.excess;
+    if (result.iterations == 1) {
+      g_start = g_loc.maxCoeff();
       if (!(g_start > 0.0)) throw Error("nonlocal fluidity: no cell flows (g = 0 everywhere)", ErrorKind::no_solution);
-      g_old = g_old.cwiseMax(1e-12 * g_start);
     }
-    Eigen::VectorXd g = fluidity_pass(problem, mu, model, g_old);
+    const Eigen::VectorXd g = fluidity_pass(problem, mu, model, g_flow.cwiseMax(1e-12 * g_start));
     const double g_max = g.maxCoeff();
     if (model.form == io::NonlocalForm::dynamic && !(g_max > kStopped * g_start)) {
       result.stopped = true;
       result.fluidity = Eigen::VectorXd::Zero(g.size());
+      result.excess = Eigen::VectorXd::Zero(g.size());
       return result;
     }
     if (!(g_max > 0.0)) throw Error("nonlocal fluidity: no cell flows (g = 0 everywhere)", ErrorKind::no_solution);
-    g = g.cwiseMax(1e-12 * g_max);  // the deep bed: vanishing fluidity, kept positive
-    // Under-relaxed in log g: g ← g_old^(1−ω) g^ω, ω = 0.3. The plain fixed point diverges in 2D
-    // (the stress ratio is not statically determined there: a more fluid region carries less
-    // stress, so its μ and g_loc fall; at μpw = 1e-4 μ spread from [0.47, 0.56] to [0.02, 1.8] and
-    // g grew 10⁶-fold in six iterations); relaxed, it converges geometrically (≈ 20 to 1e-6).
-    if (g_old.size()) g = ((1.0 - kRelaxation) * g_old.array().log() + kRelaxation * g.array().log()).exp().matrix();
-    result.change = g_old.size() ? (g - g_old).cwiseAbs().maxCoeff() / g.maxCoeff() : 1.0;
+    // Settled when the field's g is the one the flow was solved with. The local state is the fixed
+    // point where the field returns g_loc (A = 0, or a nonlocal correction below the tolerance):
+    // it is returned as it is, bit for bit.
     result.fluidity = g;
-    // g → the flow with τ = P g_n / g
-    problem.set_fluidity(g);
-    solve_at_frozen_phi(problem, u, options, stats, &solver);
+    result.change = (g - g_flow).cwiseAbs().maxCoeff() / g_max;
     if (result.change < options.tolerance) return result;
-    g_old = g;
+    // The next excess: the damped iteration Δ ← Δ + ω (g − g_flow), ω = 1/2, Anderson-accelerated
+    // (depth 5), restarted where the change grew. Near yield g_loc(μ) is steep and a more fluid
+    // cell carries less stress, which lowers g_loc again: undamped, the plain iteration contracts
+    // by ≈ 0.83 per pass on the shipped scenes and by 0.97 on some, and the undamped accelerated
+    // one can diverge or stall. Then the flow with the new excess (nonlocal_flow_rule.hpp).
+    if (result.change > last_change) acceleration.restart();
+    last_change = result.change;
+    const Eigen::VectorXd u_last = u, excess_last = result.excess;
+    result.excess = acceleration.next(excess_last, g - g_flow);
+    problem.set_excess_fluidity(result.excess);
+    try {
+      solve_at_frozen_phi(problem, u, options, stats, &solver);
+    } catch (const Error& e) {
+      // An accelerated excess the flow cannot take (Newton fails on it): the damped plain step
+      // instead, from the last flow, and the acceleration restarted.
+      if (e.kind() != ErrorKind::no_solution || !acceleration.restart()) throw;
+      u = u_last;
+      result.excess = excess_last + kDamping * (g - g_flow);
+      problem.set_excess_fluidity(result.excess);
+      solve_at_frozen_phi(problem, u, options, stats, &solver);
+    }
   }
   std::ostringstream text;
   text << "nonlocal fluidity: the fixed point between the flow and g did not settle in " << kMaxIterations

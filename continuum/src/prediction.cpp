@@ -189,6 +189,7 @@ struct SteadySolve {
   MomentumBalance reduced;
   Eigen::VectorXd u, phi;
   Eigen::VectorXd fluidity;  // the nonlocal rheology's g on the reduced grid (empty: local)
+  Eigen::VectorXd excess_fluidity;  // its Δ = g − g_loc, which the flow was solved with
 
   // H ← H V_particles / (Lx ∫∫ φ): the height the particle count fills at the current φ.
   double height_for_mass() const { return H * particle_volume / (p.length * full_width_volume(reduced, p.width)); }
@@ -260,7 +261,8 @@ struct FullSection {
 FullSection on_full_grid(const SteadySolve& s) {
   const int ny = static_cast<int>(s.scene.continuum.ny), nz = static_cast<int>(s.scene.continuum.nz);
   const MomentumBalance& solved = s.reduced;
-  Eigen::VectorXd u_full(ny * nz), phi_full(ny * nz), g_full(s.fluidity.size() ? ny * nz : 0);
+  Eigen::VectorXd u_full(ny * nz), phi_full(ny * nz), g_full(s.fluidity.size() ? ny * nz : 0),
+      excess_full(g_full.size());
   for (int j = 0; j < ny; ++j) {
     for (int k = 0; k < nz; ++k) {
       int source;
@@ -269,12 +271,15 @@ FullSection on_full_grid(const SteadySolve& s) {
       else source = k;
       u_full[j * nz + k] = s.u[solved.grid().index(j, source)];
       phi_full[j * nz + k] = solved.phi()[solved.grid().index(j, source)];
-      if (g_full.size()) g_full[j * nz + k] = s.fluidity[solved.grid().index(j, source)];
+      if (g_full.size()) {
+        g_full[j * nz + k] = s.fluidity[solved.grid().index(j, source)];
+        excess_full[j * nz + k] = s.excess_fluidity[solved.grid().index(j, source)];
+      }
     }
   }
   FullSection full{u_full, phi_full, g_full, MomentumBalance(spec_for(s.p, s.section.grid, s.p.wall, s.p.wall, s.section.laws))};
   full.problem.set_phi(phi_full);
-  full.problem.set_fluidity(g_full);
+  full.problem.set_excess_fluidity(excess_full);
   full.problem.set_regularisation(std::max(solved.epsilon(), 1e-300), std::max(solved.slip_delta(), 1e-300));
   return full;
 }
@@ -497,7 +502,7 @@ LocalSteadyState solve_local(const io::Scene& scene, const fitting::Rheology& rh
   result.reduction = reduction_for(p, section.q6, options.reduce);
   MomentumBalance reduced = build_reduced(result.reduction, p, scene, H, section.laws);
   LocalSteadyState local{SteadySolve{scene, rheology, q6, p, result.reduction, !cs.height.has_value(), particle_volume,
-                                     H, std::move(section), std::move(reduced), {}, {}, {}},
+                                     H, std::move(section), std::move(reduced), {}, {}, {}, {}},
                          {}, {}};
   SteadySolve& s = local.s;
   bagnold_guess(s.reduced, p, s.u, s.phi);
@@ -538,6 +543,7 @@ void relax_to_nonlocal(SteadySolve& s, double amplitude, const ContinuationOptio
     return;
   }
   s.fluidity = nonlocal.fluidity;
+  s.excess_fluidity = nonlocal.excess;
 }
 
 // Diagnose on the full grid, then write the field.
@@ -614,7 +620,7 @@ Prediction NonlocalPredictions::at(double amplitude) const {
   scene.continuum.nonlocal_amplitude = amplitude;
   const LocalSteadyState& local = *inputs_->local;
   SteadySolve s{scene,         local.s.rheology, local.s.q6, local.s.p,       local.s.reduction, local.s.height_from_count,
-                local.s.particle_volume, local.s.H, local.s.section, local.s.reduced, local.s.u, local.s.phi, {}};
+                local.s.particle_volume, local.s.H, local.s.section, local.s.reduced, local.s.u, local.s.phi, {}, {}};
   Prediction result = local.result;
   relax_to_nonlocal(s, amplitude, local.copt, result);
   finish(s, result);

@@ -274,6 +274,37 @@ TEST_P(JacobianVersusFiniteDifferences, EveryEntryAgrees) {
 INSTANTIATE_TEST_SUITE_P(AllSides, JacobianVersusFiniteDifferences, ::testing::ValuesIn(all_cases()),
                          [](const ::testing::TestParamInfo<Case>& p) { return case_name(p.param); });
 
+// With a nonlocal excess fluidity (nonlocal_flow_rule.hpp) every face flux follows μ_Δ(I): a large
+// excess in the creeping bed (below yield, μ = I/D), a deficit in a band above it (D < 0) and a
+// small excess in the sheared layer, with the same side conditions and switches as above. Below
+// yield the flux is τ = P g_n |γ̇| / (Δ |γ̇|_ε), which varies on the scale of |γ̇| itself (down to
+// 1e-3 here, over cells of 0.5: L ≈ 5e-4 in velocity), so the step is 1e-7: truncation (h/L)² ≈
+// 4e-8, and round-off ten times the bound above, still far below the terms' scale.
+constexpr double kCreepStep = 1e-7;
+TEST_P(JacobianVersusFiniteDifferences, EveryEntryAgreesWithAnExcessFluidity) {
+  MomentumBalance mb = make_problem(GetParam());
+  const Eigen::VectorXd u = velocity(mb);
+  const auto& g = mb.grid();
+  Eigen::VectorXd excess(mb.size());
+  for (int j = 0; j < g.ny(); ++j)
+    for (int k = 0; k < g.nz(); ++k)
+      excess[g.index(j, k)] = g.y[j] < 2.0 ? 0.5 : g.y[j] < 3.0 ? -0.05 * (1.0 + 0.1 * k) : 0.02 * (1.0 + 0.3 * j);
+  mb.set_excess_fluidity(excess);
+  int creeping = 0, flowing = 0;
+  for (std::size_t i = 0; i < mb.faces().size(); ++i)
+    (mb.flux(i, u.data()).stress_ratio < mb.face_law(mb.faces()[i]).p.mu_s ? creeping : flowing)++;
+  EXPECT_GT(creeping, 0);
+  EXPECT_GT(flowing, 0);
+
+  const Assembled a = assemble(mb, u);
+  const Eigen::MatrixXd fd = central_differences(mb, u, kCreepStep);
+  const Comparison cmp = compare(mb, a, fd, term_magnitudes(mb, u), kCreepStep);
+  EXPECT_EQ(a.out_of_band, 0);
+  EXPECT_EQ(cmp.nonzero_outside_band, 0);
+  for (const auto& [r, c] : cmp.failed)
+    ADD_FAILURE() << "J(" << r << ", " << c << ") = " << a.J(r, c) << ", finite differences " << fd(r, c);
+}
+
 // The comparison must see a wrong entry: one entry off by 1e-4 of its scale (a hundred times the
 // tolerance), and one coupling left out, are each reported, and nothing else is.
 Assembled with_entry(Assembled a, int r, int c, double value) {

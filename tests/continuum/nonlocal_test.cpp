@@ -127,16 +127,43 @@ TEST(Nonlocal, DynamicFormRestsBelowTheStoppingHeight) {
   }
 }
 
-// As A → 0, g → g_loc and the flow rule is the local μ(I): what is left is the difference of the two
-// discretisations (cell-centred g and μ against face μ(I)), second order in the grid spacing.
-// At A = 0.48 ξ = A d/√(tan β − μs) ≈ 1.1 d spreads the fluidity over the 30 d layer: a small,
-// grid-independent departure.
-TEST(Nonlocal, SmallAmplitudeReturnsTheLocalFlowToTheDiscretisation) {
-  const double coarse = departure(0.02, 40), fine = departure(0.02, 80);
-  EXPECT_LT(coarse, 1e-3);
-  EXPECT_GT(coarse / fine, 3.0) << "second order: " << coarse << " then " << fine;
+// As A → 0 the field returns g_loc (ξ = A d/√|μ − μs| → 0) and the flow rule with Δ = 0 is the
+// local law evaluated by the same call (nonlocal_flow_rule.hpp), so the local steady state is the
+// fixed point: at A = 0 the nonlocal prediction is the local one bit for bit, on the 1D layer and
+// on a 2D section with Coulomb walls and a q6 that varies (faces and cells with different laws).
+// Above it the departure is the fluidity's spreading, ξ²∇²g_loc, second order in A and not the
+// grid's: measured on the 1D layer 1.6e-6, 6.5e-6, 2.6e-5 at A = 0.01, 0.02, 0.04, the same on 40
+// and 80 cells. At A = 0.48, ξ ≈ 1.1 d spreads the fluidity over the 30 d layer: a departure
+// below 2 %.
+TEST(Nonlocal, AmplitudeZeroIsTheLocalFlowBitForBit) {
+  const fitting::Rheology r = testing::table_one();
+  const Q6Source q6 = uniform_q6(r.disordered.q6);
+  EXPECT_EQ(departure(0.0, 40), 0.0);
+  io::Scene section = testing::channel_scene(12.0, 26.0, "coulomb", 0.3, 16, 12);
+  io::SectionMap order(16, 12);
+  for (int j = 0; j < 16; ++j)
+    for (int k = 0; k < 12; ++k) order(j, k) = 0.5 + 0.4 * std::sin(0.7 * j + 1.3 * k);
+  const double w = section.channel.width;
+  const Q6Source varying =
+      q6_from_map(Eigen::VectorXd::LinSpaced(16, 0.0, 12.0), Eigen::VectorXd::LinSpaced(12, -0.5 * w, 0.5 * w), order,
+                  "a q6 between 0.1 and 0.9");
+  const Prediction local = predict(section, r, varying);
+  section.continuum.rheology = io::RheologyModel::nonlocal;
+  section.continuum.nonlocal_amplitude = 0.0;
+  const Prediction nonlocal = predict(section, r, varying);
+  EXPECT_EQ(nonlocal.flow_rate, local.flow_rate);
+  EXPECT_EQ(nonlocal.field.map("vx"), local.field.map("vx"));
+  EXPECT_EQ(nonlocal.nonlocal_iterations, 1);
+}
+
+TEST(Nonlocal, DepartureFromTheLocalFlowIsSecondOrderInTheAmplitude) {
+  const double a1 = departure(0.01, 40), a2 = departure(0.02, 40), a4 = departure(0.04, 40);
+  std::printf("departure %.3g, %.3g, %.3g at A = 0.01, 0.02, 0.04\n", a1, a2, a4);
+  EXPECT_NEAR(a2 / a1, 4.0, 0.4);
+  EXPECT_NEAR(a4 / a2, 4.0, 0.4);
+  EXPECT_NEAR(departure(0.02, 80) / a2, 1.0, 0.1) << "the amplitude's, not the grid's";
   const double wide = departure(0.48, 80);
-  EXPECT_GT(wide, 2.0 * fine);
+  EXPECT_GT(wide, 100.0 * a2);
   EXPECT_LT(wide, 0.02);
 }
 

@@ -13,9 +13,9 @@
 // regularised sign(u), with the cell-centre velocity as the slip), no slip, frictionless, or a
 // symmetry plane (zero flux) when half the width is solved.
 //
-// With a fluidity field g set (the nonlocal rheology, nonlocal_fluidity.hpp) the face flux is
-// τ_f = P_f g_n / g_f instead, g_f the mean of the two cells' g (the cell's own at a boundary):
-// the flow rule γ̇ = μ g with μ = |τ|/P, linear in u for a given g.
+// With a nonlocal excess fluidity Δ = g − g_loc set per cell (nonlocal_fluidity.hpp), Δ_f is the
+// mean of the two cells' (the cell's own at a boundary) and μ(I_f) is replaced by the flow rule's
+// μ_Δ(I_f) of γ̇ = μ (g_loc(μ) + Δ_f) (nonlocal_flow_rule.hpp); Δ = 0 is the local law.
 // φ (and so P) is frozen inside a solve; the continuation updates it from φ(I) between solves.
 // residual() is the net force per unit volume on each cell; jacobian() is its exact derivative.
 #include <Eigen/Core>
@@ -56,7 +56,9 @@ struct FaceFlux {
   double tau = 0.0, dtau_dgn = 0.0, dtau_dgt = 0.0;
   double I = 0.0, shear_rate = 0.0, stress_ratio = 0.0;
 };
-FaceFlux face_flux(double gn, double gt, double P, const LocalRheology& law, double epsilon, double d, double rho_p);
+// excess_fluidity: the nonlocal Δ at the face (0: the local law).
+FaceFlux face_flux(double gn, double gt, double P, const LocalRheology& law, double epsilon, double d, double rho_p,
+                   double excess_fluidity = 0.0);
 
 struct MomentumBalanceSpec {
   CrossSectionGrid grid;
@@ -86,8 +88,8 @@ class MomentumBalance {
     delta_ = slip_delta;
   }
   double epsilon() const { return epsilon_; }
-  // The nonlocal fluidity per cell (> 0), or an empty vector for the local law.
-  void set_fluidity(const Eigen::VectorXd& g_cells);
+  // The nonlocal excess fluidity Δ = g − g_loc per cell, or an empty vector for the local law.
+  void set_excess_fluidity(const Eigen::VectorXd& excess_cells);
   double slip_delta() const { return delta_; }
 
   // r_c = (Σ face forces on c)/V_c + ρp φ_c g sin β
@@ -123,7 +125,7 @@ class MomentumBalance {
   std::vector<ViscousFace> faces_;
   std::vector<LocalRheology> face_laws_;
   std::vector<double> face_pressures_;
-  std::vector<double> face_fluidity_;  // empty: the local law
+  std::vector<double> face_excess_fluidity_;  // Δ_f; empty: the local law
   Eigen::VectorXd phi_;
   PressureField pressure_;
   Eigen::VectorXd volume_;

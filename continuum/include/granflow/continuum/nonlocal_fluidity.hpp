@@ -30,8 +30,11 @@
 // (reported as stopped: the flow is then at rest).
 //
 // Coupling with the momentum balance: a fixed point. From the current flow, μ and P per cell give
-// g (one screened Poisson solve); the momentum balance with τ = P g_n/g_f (momentum_balance.hpp)
-// gives the next flow (Newton); until g changes by less than the tolerance. φ and P stay those of
+// g (one screened Poisson solve); the momentum balance with the flow rule γ̇ = μ (g_loc(μ) + Δ) at
+// the faces, Δ = g − g_loc the excess of the cells (nonlocal_flow_rule.hpp), gives the next flow
+// (Newton); until the field's g is the fluidity the flow was solved with, to the tolerance. The
+// local steady state is where it starts, solved with Δ = 0: at A = 0 (ξ = 0, g = g_loc) it is the
+// fixed point and comes back bit for bit, and as A → 0 the flow tends to it. φ and P stay those of
 // the local steady state: near the free surface P → 0 while the spread fluidity stays finite, so
 // I = γ̇ d/√(P/ρp) has no bound there and φ(I) would not be the dense law's; the height is the
 // local one's too.
@@ -67,8 +70,9 @@ struct NonlocalModel {
 
 struct NonlocalResult {
   Eigen::VectorXd fluidity;  // g per cell of the problem's grid
+  Eigen::VectorXd excess;    // Δ per cell, the excess the flow was solved with (set in the problem)
   int iterations = 0;
-  double change = 0.0;       // max |Δg| / max g of the last iteration
+  double change = 0.0;       // max |g − g_flow| / max g of the last iteration
   bool stopped = false;      // the dynamic form fell to its rest state g = 0: no flow
 };
 
