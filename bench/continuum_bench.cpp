@@ -209,6 +209,33 @@ void nonlocal_table(bool quick) {
   }
 }
 
+// The coupling of the fluidity with the flow: the fixed point against one Newton system in (u, Δ)
+// (nonlocal_newton.hpp), each shipped training scene with its own q6 map and the shipped fit.
+void nonlocal_solver_table() {
+  const fitting::RheologyFile file = fitting::read_rheology_file(GRANFLOW_SOURCE_DATA "/rheology/fitted_continuum.json");
+  std::printf("\nNonlocal coupling, fixed point against one Newton system (shipped fit, A from the file, each scene's "
+              "own q6 map)\n");
+  std::printf("%-32s %-12s %10s %10s %8s %12s\n", "scene", "solver", "wall [ms]", "cpu [ms]", "iter.", "Q");
+  for (const char* name : {"paper_b28_n4500_l10_mupw0.0001", "paper_b28_n4500_l10_mupw0.15"}) {
+    const std::string profiles = std::string(GRANFLOW_SOURCE_DATA "/profiles/") + name + ".h5";
+    io::Scene scene = io::read_scene_file(std::string(GRANFLOW_SOURCE_DATA "/scenes/") + name + ".toml");
+    scene.continuum.rheology = io::RheologyModel::nonlocal;
+    scene = fitting::continuum_scene(file, scene);
+    const continuum::Q6Source q6 = continuum::q6_from_profiles(profiles);
+    for (io::NonlocalSolver solver : {io::NonlocalSolver::fixed_point, io::NonlocalSolver::newton}) {
+      scene.continuum.nonlocal_solver = solver;
+      continuum::Prediction p;
+      try {
+        Timing t = best_time([&] { p = continuum::predict(scene, file.rheology, q6); });
+        std::printf("%-32s %-12s %10.1f %10.1f %8d %12.6g\n", name, io::name_of(solver), 1e3 * t.wall, 1e3 * t.cpu,
+                    p.nonlocal_iterations, p.flow_rate);
+      } catch (const Error& e) {
+        std::printf("%-32s %-12s %s\n", name, io::name_of(solver), e.what());
+      }
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -232,5 +259,6 @@ int main(int argc, char** argv) {
   order_field_table();
   scene_alone_table(quick);
   nonlocal_table(quick);
+  nonlocal_solver_table();
   return 0;
 }

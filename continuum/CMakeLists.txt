@@ -8,6 +8,7 @@ add_library(granflow_continuum
   src/anderson_acceleration.cpp
   src/nonlocal_flow_rule.cpp
   src/nonlocal_fluidity.cpp
+  src/nonlocal_newton.cpp
   src/q6_map.cpp
   src/pressure.cpp
   src/momentum_balance.cpp

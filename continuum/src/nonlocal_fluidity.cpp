@@ -44,11 +44,7 @@ Eigen::VectorXd fluidity_saturation(const Eigen::VectorXd& mu, const Eigen::Vect
   return c;
 }
 
-namespace {
-
-// One pass of the field from μ and P of the current flow (and, for the dynamic form, g_old, the
-// fluidity the flow was solved with).
-Eigen::VectorXd fluidity_pass(const MomentumBalance& problem, const Eigen::VectorXd& mu, const NonlocalModel& model,
+Eigen::VectorXd fluidity_field(const MomentumBalance& problem, const Eigen::VectorXd& mu, const NonlocalModel& model,
                               const Eigen::VectorXd& g_old) {
   const double d = problem.spec().d, rho_p = problem.spec().rho_p, Ad2 = model.amplitude * model.amplitude * d * d;
   const std::vector<LocalRheology>& laws = problem.spec().cell_laws;
@@ -77,7 +73,6 @@ Eigen::VectorXd fluidity_pass(const MomentumBalance& problem, const Eigen::Vecto
   return ScreenedPoisson(problem.grid(), kappa, sides).solve(s);
 }
 
-}  // namespace
 
 NonlocalResult relax_to_nonlocal(MomentumBalance& problem, Eigen::VectorXd& u, const NonlocalModel& model,
                                  const ContinuationOptions& options, SolverStats& stats) {
@@ -103,7 +98,7 @@ NonlocalResult relax_to_nonlocal(MomentumBalance& problem, Eigen::VectorXd& u, c
       g_start = g_loc.maxCoeff();
       if (!(g_start > 0.0)) throw Error("nonlocal fluidity: no cell flows (g = 0 everywhere)", ErrorKind::no_solution);
     }
-    const Eigen::VectorXd g = fluidity_pass(problem, mu, model, g_flow.cwiseMax(1e-12 * g_start));
+    const Eigen::VectorXd g = fluidity_field(problem, mu, model, g_flow.cwiseMax(1e-12 * g_start));
     const double g_max = g.maxCoeff();
     if (model.form == io::NonlocalForm::dynamic && !(g_max > kStopped * g_start)) {
       result.stopped = true;

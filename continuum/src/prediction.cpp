@@ -8,6 +8,7 @@
 #include "granflow/continuum/height_from_particle_count.hpp"
 #include "granflow/continuum/momentum_balance.hpp"
 #include "granflow/continuum/nonlocal_fluidity.hpp"
+#include "granflow/continuum/nonlocal_newton.hpp"
 #include "granflow/fitting/nonlocal_amplitude.hpp"
 #include "granflow/io/error.hpp"
 
@@ -534,8 +535,10 @@ void relax_to_nonlocal(SteadySolve& s, double amplitude, const ContinuationOptio
   result.nonlocal_amplitude = amplitude;
   if (result.outcome == Outcome::static_bed) return;
   const io::ContinuumSpec& cs = s.scene.continuum;
-  const NonlocalResult nonlocal =
-      relax_to_nonlocal(s.reduced, s.u, NonlocalModel{amplitude, cs.nonlocal_form, cs.fluidity_base}, copt, result.stats);
+  const NonlocalModel model{amplitude, cs.nonlocal_form, cs.fluidity_base};
+  const NonlocalResult nonlocal = cs.nonlocal_solver == io::NonlocalSolver::newton
+                                      ? solve_nonlocal_newton(s.reduced, s.u, model, copt, result.stats)
+                                      : relax_to_nonlocal(s.reduced, s.u, model, copt, result.stats);
   result.nonlocal_iterations = nonlocal.iterations;
   if (nonlocal.stopped) {  // at rest: the diagnostics of u = 0 need no fluidity
     s.u.setZero();

@@ -43,6 +43,8 @@ constexpr Spelling<NonlocalForm> kNonlocalForms[] = {{NonlocalForm::steady, "ste
                                                      {NonlocalForm::dynamic, "dynamic"}};
 constexpr Spelling<FluidityBase> kFluidityBases[] = {{FluidityBase::zero_flux, "zero_flux"},
                                                      {FluidityBase::no_fluidity, "no_fluidity"}};
+constexpr Spelling<NonlocalSolver> kNonlocalSolvers[] = {{NonlocalSolver::fixed_point, "fixed_point"},
+                                                         {NonlocalSolver::newton, "newton"}};
 
 template <class Choice>
 std::span<const Spelling<Choice>> spellings();
@@ -60,6 +62,8 @@ template <>
 std::span<const Spelling<NonlocalForm>> spellings() { return kNonlocalForms; }
 template <>
 std::span<const Spelling<FluidityBase>> spellings() { return kFluidityBases; }
+template <>
+std::span<const Spelling<NonlocalSolver>> spellings() { return kNonlocalSolvers; }
 
 template <class Choice>
 const char* spelling_of(Choice value) {
@@ -164,6 +168,7 @@ void for_each_key(Scene& s, Visitor&& v) {
   v.optional_number("continuum", "nonlocal_amplitude", n.nonlocal_amplitude, Range{0.0, 10.0, true, false});
   v.choice("continuum", "nonlocal_form", n.nonlocal_form);
   v.choice("continuum", "fluidity_base", n.fluidity_base);
+  v.choice("continuum", "nonlocal_solver", n.nonlocal_solver);
 }
 
 // Reads each key from a parsed TOML table, checking type and range.
@@ -370,6 +375,7 @@ const char* name_of(BreakdownPolicy value) { return spelling_of(value); }
 const char* name_of(RheologyModel value) { return spelling_of(value); }
 const char* name_of(NonlocalForm value) { return spelling_of(value); }
 const char* name_of(FluidityBase value) { return spelling_of(value); }
+const char* name_of(NonlocalSolver value) { return spelling_of(value); }
 
 template <class Choice>
 Choice choice_named(const std::string& name) {
@@ -384,6 +390,7 @@ template BreakdownPolicy choice_named<BreakdownPolicy>(const std::string&);
 template RheologyModel choice_named<RheologyModel>(const std::string&);
 template NonlocalForm choice_named<NonlocalForm>(const std::string&);
 template FluidityBase choice_named<FluidityBase>(const std::string&);
+template NonlocalSolver choice_named<NonlocalSolver>(const std::string&);
 
 double inclination_rad(const ChannelSpec& channel) {
   return channel.inclination_deg * 3.14159265358979323846 / 180.0;

@@ -227,5 +227,35 @@ TEST(Nonlocal, FittedAmplitudeReproducesTheTailItWasFittedTo) {
   }
 }
 
+// The coupled Newton system (nonlocal_newton.hpp) and the fixed point solve the same discrete
+// equations: on the 1D layer, and on the shipped μpw = 1e-4 plug (2D, Coulomb walls, its own q6
+// map and the shipped fit), they agree to the tolerance (flow rates to 1e-6 relative, g to 1e-6 of
+// its maximum). On a section with a creeping bed Newton does not converge from the local state:
+// the flow rule μ = I/D below yield is steep where I and Δ both vanish, in the deep bed.
+TEST(Nonlocal, NewtonSystemAgreesWithTheFixedPoint) {
+  struct Case {
+    io::Scene scene;
+    fitting::Rheology rheology;
+    Q6Source q6;
+  };
+  const fitting::Rheology r = testing::table_one();
+  const std::string plug = "paper_b28_n4500_l10_mupw0.0001";
+  io::Scene shipped = io::read_scene_file(GRANFLOW_SOURCE_DATA "/scenes/" + plug + ".toml");
+  shipped.continuum.rheology = io::RheologyModel::nonlocal;
+  for (Case c : {Case{layer(io::RheologyModel::nonlocal, 0.48), r, uniform_q6(r.disordered.q6)},
+                 Case{fitting::continuum_scene(shipped_fit(), shipped), shipped_fit().rheology,
+                      q6_from_profiles(GRANFLOW_SOURCE_DATA "/profiles/" + plug + ".h5")}}) {
+    const Prediction fixed_point = predict(c.scene, c.rheology, c.q6);
+    c.scene.continuum.nonlocal_solver = io::NonlocalSolver::newton;
+    const Prediction newton = predict(c.scene, c.rheology, c.q6);
+    const int nz = static_cast<int>(c.scene.continuum.nz);
+    EXPECT_NEAR(newton.flow_rate, fixed_point.flow_rate, 1e-6 * fixed_point.flow_rate) << "nz = " << nz;
+    const io::SectionMap& a = newton.field.map("fluidity");
+    const io::SectionMap& b = fixed_point.field.map("fluidity");
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-6 * b.maxCoeff()) << "nz = " << nz;
+    EXPECT_LT(newton.nonlocal_iterations, 10) << "Newton's own iterations, quadratic";
+  }
+}
+
 }  // namespace
 }  // namespace granflow::continuum

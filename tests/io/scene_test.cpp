@@ -148,6 +148,11 @@ TEST(Scene, RheologyModelAndAmplitude) {
   EXPECT_EQ(parse_scene("", "s.toml").continuum.rheology, RheologyModel::local);
   EXPECT_THAT(error_of("[continuum]\nrheology = \"fluid\"\n"), HasSubstr("continuum.rheology"));
   EXPECT_THAT(error_of("[continuum]\nnonlocal_amplitude = 0\n"), HasSubstr("continuum.nonlocal_amplitude"));
+  EXPECT_EQ(parse_scene("", "s.toml").continuum.nonlocal_solver, NonlocalSolver::fixed_point);
+  EXPECT_EQ(parse_scene("[continuum]\nnonlocal_solver = \"newton\"\n", "s.toml").continuum.nonlocal_solver,
+            NonlocalSolver::newton);
+  EXPECT_THAT(error_of("[continuum]\nnonlocal_solver = \"picard\"\n"),
+              HasSubstr("continuum.nonlocal_solver"));
 }
 
 TEST(Scene, WrongTypeIsNamed) {

@@ -68,6 +68,11 @@ struct NonlocalModel {
   io::FluidityBase base = io::FluidityBase::zero_flux;
 };
 
+// One pass of the field from μ and P of the current flow: the steady form's g, or the dynamic
+// form's next iterate from g_old (the fluidity the flow was solved with; unused by the steady form).
+Eigen::VectorXd fluidity_field(const MomentumBalance& problem, const Eigen::VectorXd& mu, const NonlocalModel& model,
+                               const Eigen::VectorXd& g_old);
+
 struct NonlocalResult {
   Eigen::VectorXd fluidity;  // g per cell of the problem's grid
   Eigen::VectorXd excess;    // Δ per cell, the excess the flow was solved with (set in the problem)

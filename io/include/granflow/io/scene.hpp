@@ -19,6 +19,7 @@ enum class BreakdownPolicy { fail, extend };               // "fail", "extend"
 enum class RheologyModel { local, nonlocal };              // "local", "nonlocal"
 enum class NonlocalForm { steady, dynamic };               // "steady", "dynamic"
 enum class FluidityBase { zero_flux, no_fluidity };        // "zero_flux", "no_fluidity"
+enum class NonlocalSolver { fixed_point, newton };         // "fixed_point", "newton"
 
 const char* name_of(ShearRateScheme value);
 const char* name_of(SolverMethod value);
@@ -27,6 +28,7 @@ const char* name_of(BreakdownPolicy value);
 const char* name_of(RheologyModel value);
 const char* name_of(NonlocalForm value);
 const char* name_of(FluidityBase value);
+const char* name_of(NonlocalSolver value);
 // The choice spelled `name` in a scene file; throws granflow::Error listing the spellings.
 template <class Choice>
 Choice choice_named(const std::string& name);
@@ -89,6 +91,7 @@ struct ContinuumSpec {
   // Which steady states of the fluidity (continuum/nonlocal_fluidity.hpp), and g at the base.
   NonlocalForm nonlocal_form = NonlocalForm::steady;
   FluidityBase fluidity_base = FluidityBase::zero_flux;
+  NonlocalSolver nonlocal_solver = NonlocalSolver::fixed_point;  // the coupling of g with the flow
 };
 
 struct Scene {
