@@ -63,8 +63,9 @@ void print_summary(const continuum::Prediction& p, const io::Scene& scene, const
   std::printf("outcome                  %s\n", continuum::outcome_name(p.outcome));
   std::printf("q6                       %s\n", q6.source.c_str());
   if (scene.continuum.rheology == io::RheologyModel::nonlocal)
-    std::printf("rheology                 nonlocal fluidity, A = %.3g (%d fixed-point iterations)\n",
-                p.nonlocal_amplitude, p.nonlocal_iterations);
+    std::printf("rheology                 nonlocal fluidity, A = %.3g (%d %s iterations)\n", p.nonlocal_amplitude,
+                p.nonlocal_iterations,
+                scene.continuum.nonlocal_solver == io::NonlocalSolver::newton ? "coupled Newton" : "fixed-point");
   if (q6.kind == continuum::Q6Kind::closure)
     std::printf("order closure            q_d %.3g, q_w %.3g, screening length %.3g d at mu_pw = %.3g\n",
                 q6.closure.q_disordered, q6.closure.q_wall, q6.closure.length(q6.wall_friction), q6.wall_friction);

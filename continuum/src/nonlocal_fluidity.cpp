@@ -73,7 +73,6 @@ Eigen::VectorXd fluidity_field(const MomentumBalance& problem, const Eigen::Vect
   return ScreenedPoisson(problem.grid(), kappa, sides).solve(s);
 }
 
-
 NonlocalResult relax_to_nonlocal(MomentumBalance& problem, Eigen::VectorXd& u, const NonlocalModel& model,
                                  const ContinuationOptions& options, SolverStats& stats) {
   constexpr int kMaxIterations = 200;

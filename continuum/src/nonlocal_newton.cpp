@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 #include "sundials_support.hpp"
@@ -111,23 +112,18 @@ NonlocalResult solve_nonlocal_newton(MomentumBalance& problem, Eigen::VectorXd& 
     x_scale.data()[2 * c + 1] = 1.0;
     f_scale.data()[2 * c] = f_scale.data()[2 * c + 1] = 1.0;
   }
-  SUNMatrix J = detail::check_pointer(SUNBandMatrix(size, band, band, context.ctx), "SUNBandMatrix");
-  SUNLinearSolver LS = detail::check_pointer(SUNLinSol_Band(x.v, J, context.ctx), "SUNLinSol_Band");
-  void* kin = detail::check_pointer(KINCreate(context.ctx), "KINCreate");
-  struct Release {
-    SUNMatrix& J;
-    SUNLinearSolver& LS;
-    void*& kin;
-    ~Release() {
-      KINFree(&kin);
-      SUNLinSolFree(LS);
-      SUNMatDestroy(J);
-    }
-  } release{J, LS, kin};
+  const std::unique_ptr<_generic_SUNMatrix, decltype(&SUNMatDestroy)> matrix(
+      detail::check_pointer(SUNBandMatrix(size, band, band, context.ctx), "SUNBandMatrix"), &SUNMatDestroy);
+  const std::unique_ptr<_generic_SUNLinearSolver, decltype(&SUNLinSolFree)> linear(
+      detail::check_pointer(SUNLinSol_Band(x.v, matrix.get(), context.ctx), "SUNLinSol_Band"), &SUNLinSolFree);
+  auto free_kinsol = [](void* mem) { KINFree(&mem); };
+  const std::unique_ptr<void, decltype(free_kinsol)> memory(detail::check_pointer(KINCreate(context.ctx), "KINCreate"),
+                                                            free_kinsol);
+  void* kin = memory.get();
   check_flag(KINSetErrHandlerFn(kin, quiet, nullptr), "KINSetErrHandlerFn");
   check_flag(KINInit(kin, residual_fn, x.v), "KINInit");
   check_flag(KINSetUserData(kin, &coupled), "KINSetUserData");
-  check_flag(KINSetLinearSolver(kin, LS, J), "KINSetLinearSolver");
+  check_flag(KINSetLinearSolver(kin, linear.get(), matrix.get()), "KINSetLinearSolver");
   check_flag(KINSetFuncNormTol(kin, options.tolerance), "KINSetFuncNormTol");
   check_flag(KINSetScaledStepTol(kin, 1e-14), "KINSetScaledStepTol");
   check_flag(KINSetNumMaxIters(kin, 200), "KINSetNumMaxIters");
