@@ -22,3 +22,8 @@ add_executable(engines_bench engines_bench.cpp)
 target_link_libraries(engines_bench PRIVATE granflow_dem)
 target_compile_definitions(engines_bench PRIVATE GRANFLOW_SOURCE_DATA="${CMAKE_SOURCE_DIR}/data")
 add_dependencies(benchmarks engines_bench)
+
+add_executable(training_cost_bench training_cost_bench.cpp)
+target_link_libraries(training_cost_bench PRIVATE granflow_dem granflow_io)
+target_compile_definitions(training_cost_bench PRIVATE GRANFLOW_SOURCE_DATA="${CMAKE_SOURCE_DIR}/data")
+add_dependencies(benchmarks training_cost_bench)

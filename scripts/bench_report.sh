@@ -7,7 +7,7 @@
 #   BUILD=build          the build folder holding bench/* (`make bench` builds them)
 #   BENCH_FULL=1         the settings the README's numbers use (tens of minutes; engines_bench
 #                        needs LAMMPS, `make deps-lammps`); default: quick settings, a few minutes
-#   BENCH_ONLY="fit dem" only these of: coarse_grain dem fit continuum engines
+#   BENCH_ONLY="fit dem" only these of: coarse_grain dem training_cost fit continuum engines
 #   <NAME>_BENCH_ARGS    replaces a benchmark's arguments, e.g. DEM_BENCH_ARGS="--own --sizes 300"
 #   DEM_BENCH_DATA3000, DEM_BENCH_DATA9000
 #                        LAMMPS data files of the reference flowing states for dem_bench
@@ -24,7 +24,7 @@ cd "$root"
 build=${BUILD:-build}
 output=${1:-docs/benchmarks.md}
 full=${BENCH_FULL:-0}
-only=${BENCH_ONLY:-coarse_grain dem fit continuum engines}
+only=${BENCH_ONLY:-coarse_grain dem training_cost fit continuum engines}
 bin="$build/bench"
 work="$build/bench-work"
 mkdir -p "$work" "$(dirname "$output")"
@@ -40,6 +40,7 @@ if [[ "$full" == 1 ]]; then
   mode="the full settings (BENCH_FULL=1)"
   coarse_grain_args=()
   dem_args=(--sizes 3000,9000 --threads 1,2 --steps 5000 --warm 500)
+  training_cost_args=(--steps 5000 --warm 500)
   fit_args=()
   continuum_args=()
   engines_args=(--rounds 2)
@@ -47,6 +48,7 @@ else
   mode="the quick settings"
   coarse_grain_args=(--benchmark_min_time=0.2)
   dem_args=(--sizes 3000 --threads 1,2 --steps 1000 --warm 200)
+  training_cost_args=(--steps 3000 --warm 300)
   fit_args=()
   continuum_args=(--quick --methods kinsol)  # the CVODE rows take minutes
   engines_args=()
@@ -55,6 +57,7 @@ fi
 [[ -n "${DEM_BENCH_DATA9000:-}" ]] && dem_args+=(--data9000 "$(realpath "$DEM_BENCH_DATA9000")")
 [[ -n "${COARSE_GRAIN_BENCH_ARGS+x}" ]] && read -r -a coarse_grain_args <<<"$COARSE_GRAIN_BENCH_ARGS"
 [[ -n "${DEM_BENCH_ARGS+x}" ]] && read -r -a dem_args <<<"$DEM_BENCH_ARGS"
+[[ -n "${TRAINING_COST_BENCH_ARGS+x}" ]] && read -r -a training_cost_args <<<"$TRAINING_COST_BENCH_ARGS"
 [[ -n "${FIT_BENCH_ARGS+x}" ]] && read -r -a fit_args <<<"$FIT_BENCH_ARGS"
 [[ -n "${CONTINUUM_BENCH_ARGS+x}" ]] && read -r -a continuum_args <<<"$CONTINUUM_BENCH_ARGS"
 [[ -n "${ENGINES_BENCH_ARGS+x}" ]] && read -r -a engines_args <<<"$ENGINES_BENCH_ARGS"
@@ -117,6 +120,11 @@ if wanted dem; then
   section dem_bench fenced \
     "DEM throughput on the reference channel (Lx 20, Lz 10, beta 28 deg): particle-steps per second." \
     -- dem_bench "${dem_args[@]}"
+fi
+if wanted training_cost; then
+  section training_cost_bench fenced \
+    "The cost of a training run: the DEM on the paper-height training scene (1 and 2 threads), and the shipped runs' time to the steady state and wall time." \
+    -- training_cost_bench "${training_cost_args[@]}"
 fi
 if wanted coarse_grain; then
   section coarse_grain_bench fenced \
