@@ -8,15 +8,19 @@
 //    to the steady state after the tilt and the whole simulated time of its run (tilt, wait,
 //    sets), read from the file, and that run's wall time at the measured per-particle rate on 1
 //    and 2 threads (the rate of item 1 for every N: an estimate for N ≠ 4500).
+// 3. Item 1 again with one core taken by a competing job (a thread that spins for the whole
+//    measurement): a training run on a shared machine should not be slower on more threads.
 //
 // usage: training_cost_bench [--steps 2000] [--warm 200] [--threads 1,2]
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "granflow/dem/checkpoint.hpp"
@@ -40,6 +44,37 @@ std::vector<std::string> shipped_profiles() {
 }
 
 double hours(double seconds) { return seconds / 3600.0; }
+
+// Particle-steps per second of `steps` steps from `start` on `threads` threads, after `warm`.
+double throughput(const dem::Simulation& start, int threads, long steps, long warm) {
+  dem::Simulation sim = start;
+  sim.set_threads(threads);
+  sim.step(warm);
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.step(steps);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return static_cast<double>(steps) * static_cast<double>(sim.particles().size()) / wall;
+}
+
+// A competing job for the lifetime of the object: one thread that spins.
+class BusyCore {
+ public:
+  BusyCore()
+      : spinner_([this] {
+          volatile double x = 1.0;
+          while (!stop_.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
+        }) {}
+  ~BusyCore() {
+    stop_ = true;
+    spinner_.join();
+  }
+  BusyCore(const BusyCore&) = delete;
+  BusyCore& operator=(const BusyCore&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread spinner_;
+};
 
 }  // namespace
 
@@ -73,13 +108,7 @@ int main(int argc, char** argv) {
   std::printf("%-8s %16s %26s\n", "threads", "particle-steps/s", "wall per 1000 time units");
   std::vector<double> rates;
   for (int threads : thread_counts) {
-    dem::Simulation sim = start;
-    sim.set_threads(threads);
-    sim.step(warm);
-    const auto t0 = std::chrono::steady_clock::now();
-    sim.step(steps);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double rate = static_cast<double>(steps) * count / wall;
+    const double rate = throughput(start, threads, steps, warm);
     rates.push_back(rate);
     // 1000 time units: 1000/dt steps of N particles
     std::printf("%-8d %16.3e %24.2f h\n", threads, rate, hours(1000.0 / dt * count / rate));
@@ -103,6 +132,18 @@ int main(int argc, char** argv) {
                 m.at("steady_state_time"), whole);
     for (double rate : rates) std::printf(" %7.1f h", hours(whole / p.scene.run.dt * n / rate));
     std::printf("\n");
+  }
+
+  // 3. With one core busy.
+  std::printf("\nThe same with one core taken by a competing job (a spinning thread)\n");
+  std::printf("%-8s %16s %26s\n", "threads", "particle-steps/s", "wall per 1000 time units");
+  {
+    const BusyCore competing_job;
+    for (int threads : thread_counts) {
+      const double rate = throughput(start, threads, steps, warm);
+      std::printf("%-8d %16.3e %24.2f h\n", threads, rate, hours(1000.0 / dt * count / rate));
+      std::fflush(stdout);
+    }
   }
   return 0;
 }

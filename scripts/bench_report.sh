@@ -123,7 +123,7 @@ if wanted dem; then
 fi
 if wanted training_cost; then
   section training_cost_bench fenced \
-    "The cost of a training run: the DEM on the paper-height training scene (1 and 2 threads), and the shipped runs' time to the steady state and wall time." \
+    "The cost of a training run: the DEM on the paper-height training scene (1 and 2 threads, alone and with one core busy), and the shipped runs' time to the steady state and wall time." \
     -- training_cost_bench "${training_cost_args[@]}"
 fi
 if wanted coarse_grain; then
