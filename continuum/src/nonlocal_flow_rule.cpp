@@ -7,12 +7,8 @@
 
 namespace granflow::continuum {
 
-NonlocalFriction nonlocal_friction(double I, double D, const LocalRheology& law) {
+NonlocalFriction excess_friction(double I, double D, const LocalRheology& law) {
   NonlocalFriction f;
-  if (D == 0.0) {  // the local law
-    law.mu(I, f.mu, f.slope);
-    return f;
-  }
   const double mu_s = law.mu(0.0);
   if (D > 0.0 && D * mu_s >= I) {  // below yield: μ = I/D
     f.mu = I / D;

@@ -44,15 +44,19 @@ Eigen::VectorXd fluidity_saturation(const Eigen::VectorXd& mu, const Eigen::Vect
   return c;
 }
 
+FieldBoundaries fluidity_boundaries(const NonlocalModel& model) {
+  const FieldBoundary no_flux{FieldBoundaryKind::neumann, 0.0};
+  const FieldBoundary base =
+      model.base == io::FluidityBase::no_fluidity ? FieldBoundary{FieldBoundaryKind::dirichlet, 0.0} : no_flux;
+  return {base, no_flux, no_flux, no_flux};
+}
+
 Eigen::VectorXd fluidity_field(const MomentumBalance& problem, const Eigen::VectorXd& mu, const NonlocalModel& model,
                               const Eigen::VectorXd& g_old) {
   const double d = problem.spec().d, rho_p = problem.spec().rho_p, Ad2 = model.amplitude * model.amplitude * d * d;
   const std::vector<LocalRheology>& laws = problem.spec().cell_laws;
   const Eigen::VectorXd& P = problem.pressure().at_cells;
-  const FieldBoundary no_flux{FieldBoundaryKind::neumann, 0.0};
-  const FieldBoundary base =
-      model.base == io::FluidityBase::no_fluidity ? FieldBoundary{FieldBoundaryKind::dirichlet, 0.0} : no_flux;
-  const FieldBoundaries sides{base, no_flux, no_flux, no_flux};
+  const FieldBoundaries sides = fluidity_boundaries(model);
   if (model.amplitude == 0.0) return local_fluidity(mu, P, laws, d, rho_p);  // ξ = 0: g = g_loc, both forms
   if (model.form == io::NonlocalForm::steady) {
     const Eigen::VectorXd kappa = cooperativity(mu, laws, model.amplitude, d);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "granflow/continuum/screened_poisson.hpp"
 #include "sundials_support.hpp"
 
 namespace granflow::continuum {
@@ -40,24 +41,20 @@ struct CoupledProblem {
     problem.residual(u.data(), momentum.data());
     const auto& s = problem.spec();
     const auto& grid = problem.grid();
-    const int ny = grid.ny(), nz = grid.nz();
     const double Ad2 = model.amplitude * model.amplitude * s.d * s.d;
-    const bool base_dirichlet = model.base == io::FluidityBase::no_fluidity;
-    for (int j = 0; j < ny; ++j) {
-      for (int k = 0; k < nz; ++k) {
+    // Σ_f T_f (g_c − g_f), the field solver's two-point fluxes and boundary conditions
+    Eigen::VectorXd flux = Eigen::VectorXd::Zero(cells());
+    for_each_field_face(grid, fluidity_boundaries(model), [&](int c, int neighbour, double T, double value) {
+      flux[c] += T * (g[c] - (neighbour >= 0 ? g[neighbour] : value));
+    });
+    for (int j = 0; j < grid.ny(); ++j) {
+      for (int k = 0; k < grid.nz(); ++k) {
         const int c = grid.index(j, k);
         // r_c / (ρp φ_c g sin β): the momentum balance per local weight
         f[2 * c] = momentum[c] / (s.rho_p * problem.phi()[c] * s.g_sin);
-        // Σ_f T_f (g_c − g_f) + κ_c A_c Δ_c, per cell area and g_scale
-        double flux = 0.0;
-        if (j > 0) flux += grid.dz(k) / (grid.y[j] - grid.y[j - 1]) * (g[c] - g[grid.index(j - 1, k)]);
-        else if (base_dirichlet) flux += grid.dz(k) / grid.y[j] * g[c];
-        if (j < ny - 1) flux += grid.dz(k) / (grid.y[j + 1] - grid.y[j]) * (g[c] - g[grid.index(j + 1, k)]);
-        if (k > 0) flux += grid.dy(j) / (grid.z[k] - grid.z[k - 1]) * (g[c] - g[grid.index(j, k - 1)]);
-        if (k < nz - 1) flux += grid.dy(j) / (grid.z[k + 1] - grid.z[k]) * (g[c] - g[grid.index(j, k + 1)]);
-        const double area = grid.dy(j) * grid.dz(k);
+        // (Σ_f T_f (g_c − g_f) + κ_c A_c Δ_c) per cell area, scaled
         const double kappa = std::abs(mu[c] - s.cell_laws[std::size_t(c)].p.mu_s) / Ad2;
-        f[2 * c + 1] = (flux / area + kappa * excess[c]) / (g_scale * (kappa + 1.0 / Ad2));
+        f[2 * c + 1] = (flux[c] / (grid.dy(j) * grid.dz(k)) + kappa * excess[c]) / (g_scale * (kappa + 1.0 / Ad2));
       }
     }
   }

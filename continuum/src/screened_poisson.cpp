@@ -22,36 +22,19 @@ ScreenedPoisson::ScreenedPoisson(const CrossSectionGrid& grid, const Eigen::Vect
   if (!any_dirichlet && !(kappa.maxCoeff() > 0.0))
     throw Error("field solver: all sides Neumann and no screening: the solution is not unique", ErrorKind::bad_input);
 
-  const double H = grid.y_faces[ny], z_west = grid.z_faces[0], z_east = grid.z_faces[nz];
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(5 * static_cast<std::size_t>(cells));
   area_.resize(cells);
+  for (int j = 0; j < ny; ++j)
+    for (int k = 0; k < nz; ++k) area_[grid.index(j, k)] = grid.dy(j) * grid.dz(k);
   boundary_ = Eigen::VectorXd::Zero(cells);
-  for (int j = 0; j < ny; ++j) {
-    for (int k = 0; k < nz; ++k) {
-      const int c = grid.index(j, k);
-      area_[c] = grid.dy(j) * grid.dz(k);
-      double diagonal = kappa_[c] * area_[c];
-      auto interior = [&](int neighbour, double T) {
-        diagonal += T;
-        entries.emplace_back(c, neighbour, -T);
-      };
-      auto side = [&](const FieldBoundary& b, double T) {
-        if (b.kind == FieldBoundaryKind::neumann) return;  // no flux through the face
-        diagonal += T;
-        boundary_[c] += T * b.value;
-      };
-      if (j > 0) interior(grid.index(j - 1, k), grid.dz(k) / (grid.y[j] - grid.y[j - 1]));
-      else side(sides.base, grid.dz(k) / grid.y[j]);
-      if (j < ny - 1) interior(grid.index(j + 1, k), grid.dz(k) / (grid.y[j + 1] - grid.y[j]));
-      else side(sides.surface, grid.dz(k) / (H - grid.y[j]));
-      if (k > 0) interior(grid.index(j, k - 1), grid.dy(j) / (grid.z[k] - grid.z[k - 1]));
-      else side(sides.west, grid.dy(j) / (grid.z[k] - z_west));
-      if (k < nz - 1) interior(grid.index(j, k + 1), grid.dy(j) / (grid.z[k + 1] - grid.z[k]));
-      else side(sides.east, grid.dy(j) / (z_east - grid.z[k]));
-      entries.emplace_back(c, c, diagonal);
-    }
-  }
+  Eigen::VectorXd diagonal = kappa_.cwiseProduct(area_);
+  for_each_field_face(grid, sides, [&](int c, int neighbour, double T, double value) {
+    diagonal[c] += T;
+    if (neighbour >= 0) entries.emplace_back(c, neighbour, -T);
+    else boundary_[c] += T * value;
+  });
+  for (int c = 0; c < cells; ++c) entries.emplace_back(c, c, diagonal[c]);
   Eigen::SparseMatrix<double> A(cells, cells);
   A.setFromTriplets(entries.begin(), entries.end());
   ldlt_.compute(A);

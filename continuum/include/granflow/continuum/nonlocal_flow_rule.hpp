@@ -26,8 +26,16 @@ struct NonlocalFriction {
   double slope = 0.0;  // dμ_Δ/dI
 };
 
-// μ_Δ(I) and its slope for the excess D (in inertial-number units). Throws Error(no_solution) if
-// a negative excess leaves I = J + D μ(J) without a root.
-NonlocalFriction nonlocal_friction(double I, double D, const LocalRheology& law);
+// μ_Δ(I) and its slope for a non-zero excess D (in inertial-number units). Throws
+// Error(no_solution) if a negative excess leaves I = J + D μ(J) without a root.
+NonlocalFriction excess_friction(double I, double D, const LocalRheology& law);
+
+// μ_Δ(I) and its slope; D = 0 is the local law, inline, as every face of a local solve asks.
+inline NonlocalFriction nonlocal_friction(double I, double D, const LocalRheology& law) {
+  if (D != 0.0) return excess_friction(I, D, law);
+  NonlocalFriction f;
+  law.mu(I, f.mu, f.slope);
+  return f;
+}
 
 }  // namespace granflow::continuum

@@ -46,6 +46,7 @@
 #include "granflow/continuum/kinsol_steady_solver.hpp"
 #include "granflow/continuum/local_rheology.hpp"
 #include "granflow/continuum/momentum_balance.hpp"
+#include "granflow/continuum/screened_poisson.hpp"
 #include "granflow/io/scene.hpp"
 
 namespace granflow::continuum {
@@ -67,6 +68,9 @@ struct NonlocalModel {
   io::NonlocalForm form = io::NonlocalForm::steady;
   io::FluidityBase base = io::FluidityBase::zero_flux;
 };
+
+// The fluidity's boundary conditions: ∂g/∂n = 0 on every side, or g = 0 at the base.
+FieldBoundaries fluidity_boundaries(const NonlocalModel& model);
 
 // One pass of the field from μ and P of the current flow: the steady form's g, or the dynamic
 // form's next iterate from g_old (the fluidity the flow was solved with; unused by the steady form).

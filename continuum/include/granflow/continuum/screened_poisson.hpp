@@ -31,6 +31,32 @@ struct FieldBoundaries {
   FieldBoundary base, surface, west, east;  // y = 0, y = H, z = z_faces[0], z = z_faces[nz]
 };
 
+// Every face of the two-point stencil that carries a flux, cell by cell (c = j·nz + k) and in each
+// cell base, surface, west, east: face(c, neighbour, T, value) with T_f the face's transmissibility,
+// and either an interior neighbour (value unused) or neighbour −1 for a Dirichlet side with x_f =
+// value. Neumann sides carry none and are skipped.
+template <class Face>
+void for_each_field_face(const CrossSectionGrid& grid, const FieldBoundaries& sides, Face face) {
+  const int ny = grid.ny(), nz = grid.nz();
+  const double H = grid.y_faces[ny], z_west = grid.z_faces[0], z_east = grid.z_faces[nz];
+  for (int j = 0; j < ny; ++j) {
+    for (int k = 0; k < nz; ++k) {
+      const int c = grid.index(j, k);
+      auto side = [&](const FieldBoundary& b, double T) {
+        if (b.kind == FieldBoundaryKind::dirichlet) face(c, -1, T, b.value);
+      };
+      if (j > 0) face(c, grid.index(j - 1, k), grid.dz(k) / (grid.y[j] - grid.y[j - 1]), 0.0);
+      else side(sides.base, grid.dz(k) / grid.y[j]);
+      if (j < ny - 1) face(c, grid.index(j + 1, k), grid.dz(k) / (grid.y[j + 1] - grid.y[j]), 0.0);
+      else side(sides.surface, grid.dz(k) / (H - grid.y[j]));
+      if (k > 0) face(c, grid.index(j, k - 1), grid.dy(j) / (grid.z[k] - grid.z[k - 1]), 0.0);
+      else side(sides.west, grid.dy(j) / (grid.z[k] - z_west));
+      if (k < nz - 1) face(c, grid.index(j, k + 1), grid.dy(j) / (grid.z[k + 1] - grid.z[k]), 0.0);
+      else side(sides.east, grid.dy(j) / (z_east - grid.z[k]));
+    }
+  }
+}
+
 class ScreenedPoisson {
  public:
   // κ per cell (c = j·nz + k), finite and ≥ 0. Throws if the problem is singular (all sides
