@@ -11,6 +11,7 @@ add_executable(granflow
   plot_command.cpp
   predict_command.cpp
   profiles_command.cpp
+  remeasure_command.cpp
   status_command.cpp
   validate_command.cpp
   validation_table.cpp)

@@ -20,5 +20,6 @@ void add_demo_command(CLI::App& app, const Invocation& invocation);
 void add_profiles_command(CLI::App& app, const Invocation& invocation);
 void add_status_command(CLI::App& app, const Invocation& invocation);
 void add_average_command(CLI::App& app, const Invocation& invocation);
+void add_remeasure_command(CLI::App& app, const Invocation& invocation);
 
 }  // namespace granflow::cli

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   add_profiles_command(app, invocation);
   add_status_command(app, invocation);
   add_average_command(app, invocation);
+  add_remeasure_command(app, invocation);
   add_fit_command(app, invocation);
   add_predict_command(app, invocation);
   add_validate_command(app, invocation);

@@ -19,14 +19,15 @@ granflow_dem_library(engine
           settling.cpp simulation.cpp snapshot.cpp
   LINKS granflow_io OpenMP::OpenMP_CXX)
 granflow_dem_library(measurement
-  SOURCES coarse_grain.cpp flow_history.cpp measurement_setup.cpp q6.cpp set_trend.cpp sphere_bin_volume.cpp
-          steady_state.cpp
+  SOURCES coarse_grain.cpp crystalline_order.cpp flow_history.cpp measurement_setup.cpp q6.cpp set_trend.cpp
+          sphere_bin_volume.cpp steady_state.cpp
   LINKS granflow_io)
 granflow_dem_library(run
   SOURCES chosen_sets.cpp native_engine.cpp profile_run.cpp run_schedule.cpp run_state.cpp simulation_frame.cpp
   LINKS granflow_dem_engine granflow_dem_measurement)
 granflow_dem_library(lammps
   SOURCES lammps_deck.cpp lammps_dump.cpp lammps_engine.cpp lammps_profiles.cpp lammps_run.cpp lammps_stages.cpp
+          order_remeasurement.cpp
   LINKS granflow_dem_run granflow_dem_engine granflow_dem_measurement)
 
 add_library(granflow_dem INTERFACE)

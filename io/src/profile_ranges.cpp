@@ -83,7 +83,8 @@ struct Checker {
 // The range of a /mean field: the bounded and non-negative ones by name, any other only finite.
 Range mean_range(const std::string& name) {
   if (name == "phi") return {0.0, 1.0, false};
-  for (const char* fraction : {"q6", "q6_local", "q6_noise_floor", "q6_local_noise_floor", "q6_excluded_fraction"})
+  for (const char* fraction : {"q6", "q6_local", "q6_noise_floor", "q6_local_noise_floor", "q6_excluded_fraction",
+                               "q6_psi2", "q6_3d"})
     if (name == fraction) return kFraction;
   if (name == "number_density" || name == "u_rms" || name == "q6_in_layer_neighbours") return kNonNegative;
   return kFinite;

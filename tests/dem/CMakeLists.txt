@@ -1,5 +1,6 @@
 granflow_test(sphere_bin_volume_test SOURCES sphere_bin_volume_test.cpp LIBS granflow_dem)
 granflow_test(q6_test SOURCES q6_test.cpp LIBS granflow_dem)
+granflow_test(crystalline_order_test SOURCES crystalline_order_test.cpp LIBS granflow_dem)
 granflow_test(coarse_grain_test SOURCES coarse_grain_test.cpp LIBS granflow_dem)
 granflow_test(steady_state_test SOURCES steady_state_test.cpp LIBS granflow_dem)
 granflow_test(set_trend_test SOURCES set_trend_test.cpp LIBS granflow_dem)
@@ -24,3 +25,5 @@ granflow_test(lammps_agreement_test SOURCES lammps_agreement_test.cpp LIBS granf
 granflow_test(lammps_agreement_slow_test SOURCES lammps_agreement_slow_test.cpp LIBS granflow_dem SLOW)
 granflow_test(shipped_wall_traction_test SOURCES shipped_wall_traction_test.cpp LIBS granflow_dem)
 granflow_test(chosen_sets_test SOURCES chosen_sets_test.cpp LIBS granflow_dem)
+granflow_test(order_remeasurement_test SOURCES order_remeasurement_test.cpp LIBS granflow_dem)
+add_dependencies(order_remeasurement_test granflow)

@@ -77,11 +77,33 @@ TEST(CoarseGrain, FccVolumeFractionIs07405) {
   BinGrid grid = BinGrid::make(L, W, 6 * a, a, a, 0.05);
   CrossSectionAccumulator acc(grid, options_for({"phi"}));
   acc.add_sample(f);
-  const io::SectionMap& phi = acc.finish().maps.at("phi");
+  const SetFields set = acc.finish();
+  const io::SectionMap& phi = set.maps.at("phi");
   const double expected = kPi / (3.0 * std::sqrt(2.0));
   EXPECT_NEAR(expected, 0.7405, 1e-4);
   for (std::size_t i = 1; i + 1 < grid.ny; ++i)
     for (std::size_t k = 1; k + 1 < grid.nz; ++k) EXPECT_NEAR(phi(i, k), expected, 0.005 * expected);
+}
+
+// The q6 family's 3D member: an FCC block (x periodic) reads Steinhardt's FCC value 0.57452 in the
+// bins whose particles and their neighbours have whole shells (two bins in from the open faces).
+TEST(CoarseGrain, FccBlockHasTheFccBondOrderInItsInteriorBins) {
+  const double a = std::sqrt(2.0), L = 4 * a, W = 8 * a;
+  MeasurementFrame f;
+  f.length = L;
+  f.width = W;
+  const Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 8; ++j)
+      for (int k = 0; k < 8; ++k)
+        for (const Vec3& b : basis) add_particle(f, {(i + b.x) * a, (j + b.y) * a + 0.2, -0.5 * W + (k + b.z) * a + 0.2});
+  BinGrid grid = BinGrid::make(L, W, 8 * a, a, a, 0.05);
+  CrossSectionAccumulator acc(grid, options_for({"q6"}));
+  acc.add_sample(f);
+  const SetFields set = acc.finish();
+  const io::SectionMap& q6_3d = set.maps.at("q6_3d");
+  for (std::size_t i = 2; i + 2 < grid.ny; ++i)
+    for (std::size_t k = 2; k + 2 < grid.nz; ++k) EXPECT_NEAR(q6_3d(i, k), 0.57452, 5e-5) << i << " " << k;
 }
 
 TEST(CoarseGrain, UniformlyMovingBlockHasNoStreamingStress) {

@@ -143,7 +143,7 @@ TEST(DemCommand, WritesProfilesWithProvenanceAndResumes) {
   std::ifstream dump(frame);
   std::string first;
   std::getline(dump, first);
-  EXPECT_EQ(first, "ITEM: TIMESTEP");
+  EXPECT_EQ(first, "ITEM: TIME");  // the simulated time, then the step (LAMMPS's dump_modify time yes)
 
   // Resuming a finished run continues from its last checkpoint: the same profiles.
   std::filesystem::remove(out);

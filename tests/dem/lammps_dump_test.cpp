@@ -88,6 +88,29 @@ TEST(LammpsDump, FrameHasFlowingParticlesAndEveryContactFromTheFlowingSide) {
   EXPECT_FALSE(base.both_flowing);
 }
 
+// granflow's snapshots: "ITEM: TIME" before the step (the frame's time, not step · dt) and no
+// mass column (m = π d³/6, the unit particle density). A time that is not a number is an error
+// naming the line.
+TEST(LammpsDump, FrameTimeFromItsTimeItemAndMassFromItsDiameterWithoutAMassColumn) {
+  Files f;
+  const io::Scene scene = io::read_scene_file(f.scene);
+  const std::string header = "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp ff ff\n0 6\n-2 20\n-2 2\n"
+                             "ITEM: ATOMS id type x y z vx vy vz diameter\n1 1 0.2 1.0 -1.6 0 0 0 1.1\n2 1 3 1 0 0 0 0 1\n";
+  const auto p = index_lammps_dump(f.write("t.dump", "ITEM: TIME\n3.25\n" + header));
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].step, 7);
+  ASSERT_TRUE(p[0].time.has_value());
+  const MeasurementFrame frame = read_lammps_frame(scene, p[0], nullptr);
+  EXPECT_EQ(frame.time, 3.25);
+  EXPECT_DOUBLE_EQ(frame.mass[0], 3.14159265358979323846 / 6.0 * 1.1 * 1.1 * 1.1);
+  try {
+    index_lammps_dump(f.write("bad.dump", "ITEM: TIME\nsoon\n" + header));
+    FAIL() << "an unreadable time";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad.dump:2: expected the time"));
+  }
+}
+
 TEST(LammpsDump, FramesSplitIntoSetsAfterTheFirstAndACoverageGapIsAnError) {
   Files f;
   const io::Scene scene = io::read_scene_file(f.scene);

@@ -38,18 +38,19 @@ std::map<std::string, std::string> files_of(const std::string& folder) {
 }
 
 // Whether a file is one whole LAMMPS dump frame: its atom count and exactly that many rows of
-// 13 columns, ending with a newline.
+// 14 columns (dem/snapshot.hpp), ending with a newline.
 bool whole_frame(const std::string& text) {
   std::istringstream in(text);
   std::string line;
   std::size_t atoms = 0, rows = 0;
-  for (int k = 0; k < 9 && std::getline(in, line); ++k)
-    if (k == 3) atoms = std::stoul(line);
+  // ITEM: TIME, time, ITEM: TIMESTEP, step, ITEM: NUMBER OF ATOMS, count, box (4 lines), ITEM: ATOMS
+  for (int k = 0; k < 11 && std::getline(in, line); ++k)
+    if (k == 5) atoms = std::stoul(line);
   while (std::getline(in, line)) {
     std::istringstream row(line);
     int columns = 0;
     for (std::string word; row >> word;) ++columns;
-    if (columns != 13) return false;
+    if (columns != 14) return false;
     ++rows;
   }
   return atoms > 0 && rows == atoms && text.back() == '\n';

@@ -14,6 +14,8 @@
 namespace granflow::dem {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 // A dump file read line by line, with the line number for messages.
 class DumpLines {
  public:
@@ -48,6 +50,17 @@ class DumpLines {
     while (*rest && std::isspace(static_cast<unsigned char>(*rest))) ++rest;
     if (errno != 0 || end == text.c_str() || *rest)
       throw Error(where() + ": expected " + what + " (an integer), found \"" + text + "\"");
+    return v;
+  }
+  double expect_number(const std::string& what) {
+    std::string text = expect(what);
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(text.c_str(), &end);
+    const char* rest = end;
+    while (*rest && std::isspace(static_cast<unsigned char>(*rest))) ++rest;
+    if (errno != 0 || end == text.c_str() || *rest || !std::isfinite(v))
+      throw Error(where() + ": expected " + what + " (a finite number), found \"" + text + "\"");
     return v;
   }
   std::string where() const { return path_ + ":" + std::to_string(line_); }
@@ -154,11 +167,16 @@ std::vector<LammpsDumpFrameIndex> index_lammps_dump(const std::string& path) {
   DumpLines lines(path, 0, 1);
   std::string text;
   while (true) {
-    const std::int64_t offset = lines.offset();
+    std::int64_t offset = lines.offset();
     if (!lines.next(text)) break;
     if (text.empty()) continue;
-    if (text != "ITEM: TIMESTEP") throw Error(lines.where() + ": expected \"ITEM: TIMESTEP\" (not a LAMMPS text dump?)");
     LammpsDumpFrameIndex f;
+    if (text == "ITEM: TIME") {
+      f.time = lines.expect_number("the time");
+      offset = lines.offset();
+      text = lines.expect("\"ITEM: TIMESTEP\"");
+    }
+    if (text != "ITEM: TIMESTEP") throw Error(lines.where() + ": expected \"ITEM: TIMESTEP\" (not a LAMMPS text dump?)");
     f.path = path;
     f.line = lines.line();
     f.offset = offset;
@@ -196,7 +214,9 @@ FrameAtoms read_frame_atoms(const io::Scene& scene, const LammpsDumpFrameIndex& 
   const Columns col(header.columns, lines.where());
   const std::size_t c_id = col.at("id"), c_type = col.at("type"), c_x = col.at("x"), c_y = col.at("y"),
                     c_z = col.at("z"), c_vx = col.at("vx"), c_vy = col.at("vy"), c_vz = col.at("vz"),
-                    c_d = col.at("diameter"), c_m = col.at("mass");
+                    c_d = col.at("diameter");
+  const bool has_mass = col.has("mass");
+  const std::size_t c_m = has_mass ? col.at("mass") : 0;
   std::size_t c_wall[8] = {};
   if (walls)
     for (int k = 0; k < 8; ++k) c_wall[k] = col.at(wall_column(k + 1));
@@ -219,7 +239,9 @@ FrameAtoms read_frame_atoms(const io::Scene& scene, const LammpsDumpFrameIndex& 
     const int type = static_cast<int>(v[c_type]);
     const Vec3 x{v[c_x], v[c_y], v[c_z]};
     if (type == 1) {
-      Row row{id, x, {v[c_vx], v[c_vy], v[c_vz]}, {}, {}, v[c_d], v[c_m], false};
+      const double d = v[c_d];
+      const double m = has_mass ? v[c_m] : kPi / 6.0 * d * d * d;  // unit particle density without a mass column
+      Row row{id, x, {v[c_vx], v[c_vy], v[c_vz]}, {}, {}, d, m, false};
       if (walls && v[c_wall[0]] > 0.5) {
         row.wall = true;
         row.wall_force = {v[c_wall[1]], v[c_wall[2]], v[c_wall[3]]};
@@ -242,7 +264,7 @@ FrameAtoms read_frame_atoms(const io::Scene& scene, const LammpsDumpFrameIndex& 
   std::sort(flowing.begin(), flowing.end(), [](const Row& a, const Row& b) { return a.id < b.id; });
 
   MeasurementFrame& frame = out.frame;
-  frame.time = static_cast<double>(header.step) * scene.run.dt;
+  frame.time = particles.time ? *particles.time : static_cast<double>(header.step) * scene.run.dt;
   frame.length = scene.channel.length;
   frame.width = scene.channel.width;
   for (const Row& row : flowing) {

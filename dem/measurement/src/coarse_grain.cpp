@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "granflow/dem/crystalline_order.hpp"
 #include "granflow/dem/sphere_bin_volume.hpp"
 #include "granflow/io/error.hpp"
 #include "granflow/io/profile_fields.hpp"
@@ -91,6 +92,9 @@ void CrossSectionAccumulator::reset() {
   psi2_sum_.assign(nq, 0.0);
   neighbour_sum_.assign(nq, 0.0);
   anisotropy_complete_ = true;
+  crystal_sum_.assign(nq, 0.0);
+  crystal_count_.assign(nq, 0.0);
+  crystal_complete_ = true;
   fine_counts_.assign(needs_.fine ? grid_.n_fine * grid_.nz : 0, 0.0);
 }
 
@@ -202,6 +206,10 @@ void CrossSectionAccumulator::add_order(const MeasurementFrame& frame) {
       if (bin[b.k] != none) random_bond_variance[bin[b.k]] += ck * ck;
     }
   }
+  // q6_3d: the bin's sum of q̄6_j over its particles with 3D neighbours.
+  const std::vector<std::optional<double>> q6_3d = averaged_bond_order_q6(frame, kCrystallineCutoff * options_.diameter);
+  for (std::size_t p = 0; p < frame.size(); ++p)
+    if (bin[p] != none && q6_3d[p]) crystal_sum_[bin[p]] += *q6_3d[p], crystal_count_[bin[p]] += 1.0;
   for (std::size_t b = 0; b < n; ++b) {
     with_neighbours_[b] += with[b];
     without_neighbours_[b] += without[b];
@@ -361,13 +369,14 @@ std::map<std::string, io::SectionMap> CrossSectionAccumulator::finish_wall_tract
 void CrossSectionAccumulator::finish_order(std::map<std::string, io::SectionMap>& f) const {
   const std::size_t ny = grid_.ny, nz = grid_.nz;
   io::SectionMap q6 = empty_map(), q6_local = empty_map(), excluded = empty_map(), floor_q6 = empty_map(),
-                 floor_local = empty_map(), psi2 = empty_map(), neighbours = empty_map();
+                 floor_local = empty_map(), psi2 = empty_map(), neighbours = empty_map(), q6_3d = empty_map();
   for (std::size_t i = 0; i < ny; ++i) {
     for (std::size_t k = 0; k < nz; ++k) {
       std::size_t b = index(i, k);
       double counted = with_neighbours_[b] + without_neighbours_[b];
       if (counted > 0.0) excluded(i, k) = without_neighbours_[b] / counted;
       if (counted > 0.0 && anisotropy_complete_) neighbours(i, k) = neighbour_sum_[b] / counted;
+      if (crystal_count_[b] > 0.0 && crystal_complete_) q6_3d(i, k) = crystal_sum_[b] / crystal_count_[b];
       double Sq = psi_samples_[b];
       if (Sq == 0.0) continue;
       q6(i, k) = std::abs(psi_sum_[b] / Sq);
@@ -387,6 +396,7 @@ void CrossSectionAccumulator::finish_order(std::map<std::string, io::SectionMap>
   f["q6_local_noise_floor"] = floor_local;
   f["q6_psi2"] = psi2;
   f["q6_in_layer_neighbours"] = neighbours;
+  f["q6_3d"] = q6_3d;
 }
 
 // Particles per unit volume in the fine y bins.
@@ -429,16 +439,27 @@ void CrossSectionAccumulator::for_each_sum(Self& a, Visit&& visit) {
   visit("without_neighbours", a.without_neighbours_.data(), a.without_neighbours_.size(), 1);
   visit("psi2_sum", flat(a.psi2_sum_), a.psi2_sum_.size(), 2);
   visit("neighbour_sum", a.neighbour_sum_.data(), a.neighbour_sum_.size(), 1);
+  visit("crystal_sum", a.crystal_sum_.data(), a.crystal_sum_.size(), 1);
+  visit("crystal_count", a.crystal_count_.data(), a.crystal_count_.size(), 1);
   visit("fine_counts", a.fine_counts_.data(), a.fine_counts_.size(), 1);
+}
+
+template <class Self>
+auto* CrossSectionAccumulator::completeness_of(Self& a, const std::string& sum) {
+  using Flag = std::conditional_t<std::is_const_v<Self>, const bool, bool>;
+  if (sum == "wall_traction") return static_cast<Flag*>(&a.wall_complete_);
+  if (sum == "psi2_sum" || sum == "neighbour_sum") return static_cast<Flag*>(&a.anisotropy_complete_);
+  if (sum == "crystal_sum" || sum == "crystal_count") return static_cast<Flag*>(&a.crystal_complete_);
+  return static_cast<Flag*>(nullptr);
 }
 
 void CrossSectionAccumulator::save(io::Hdf5Writer& out, const std::string& group) const {
   out.attribute(group, "samples", static_cast<std::int64_t>(samples_));
   for_each_sum(*this, [&](const char* name, const double* data, std::size_t rows, std::size_t cols) {
-    // A set resumed from a checkpoint without wall sums has only part of them: none are written,
+    // A set resumed from a checkpoint without some sums has only part of them: none are written,
     // so that a later resume knows it too.
-    if (std::string(name) == "wall_traction" && !wall_complete_) return;
-    if ((std::string(name) == "psi2_sum" || std::string(name) == "neighbour_sum") && !anisotropy_complete_) return;
+    const bool* complete = completeness_of(*this, name);
+    if (complete && !*complete) return;
     out.write(group + "/" + name, std::vector<double>(data, data + rows * cols), cols);
   });
 }
@@ -447,15 +468,12 @@ void CrossSectionAccumulator::load(const io::Hdf5Reader& in, const std::string& 
   reset();
   samples_ = static_cast<std::size_t>(in.read_integer(group, "samples"));
   for_each_sum(*this, [&](const char* name, double* data, std::size_t rows, std::size_t cols) {
-    if (std::string(name) == "wall_traction" && !in.has(group + "/" + name)) {
-      // A checkpoint from before the wall tractions were kept: a set it had begun lacks them, one
-      // that had not begun (no samples yet) starts them with its first sample.
-      wall_complete_ = rows == 0 || samples_ == 0;
-      return;
-    }
-    if ((std::string(name) == "psi2_sum" || std::string(name) == "neighbour_sum") && !in.has(group + "/" + name)) {
-      // A checkpoint from before Ψ2 and N_b were kept: a set it had begun writes them as NaN.
-      anisotropy_complete_ = anisotropy_complete_ && (rows == 0 || samples_ == 0);
+    bool* complete = completeness_of(*this, name);
+    if (complete && !in.has(group + "/" + name)) {
+      // A checkpoint from before these sums were kept (the wall tractions, Ψ2 and N_b, q̄6): a set
+      // it had begun writes them as NaN (the wall tractions not at all), one that had not begun
+      // starts them with its first sample.
+      *complete = *complete && (rows == 0 || samples_ == 0);
       return;
     }
     std::vector<double> values = in.read_doubles(group + "/" + name);

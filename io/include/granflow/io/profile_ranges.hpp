@@ -5,7 +5,8 @@
 // NaN means "not measured" (no particle in the bin, or no neighbours for q6) and is allowed except
 // where a measurement must exist; an infinity is never a measurement.
 //   /mean/phi                            every bin, in [0, 1]
-//   /mean/q6, q6_local, q6_noise_floor, q6_local_noise_floor, q6_excluded_fraction   in [0, 1]
+//   /mean/q6, q6_local, q6_noise_floor, q6_local_noise_floor, q6_excluded_fraction, q6_psi2,
+//   q6_3d                                in [0, 1]
 //   /mean/number_density, u_rms, q6_in_layer_neighbours; every /std map, /wall/std,
 //   /fine/number_density                 at least 0
 //   inside the material (φ ≥ kMaterialVolumeFraction): /mean/vx measured; /mean/pressure, mu and

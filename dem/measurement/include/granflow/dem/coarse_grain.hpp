@@ -15,6 +15,8 @@
 //            in-layer neighbours (see q6.hpp); beside them, from the same bonds,
 //   q6_psi2 = |⟨Ψ2⟩|, Ψ2 = the bin's mean ψ2_j = (1/N_bj) Σ_k exp(2iθ_jk)   (bond alignment)
 //   q6_in_layer_neighbours = n_b = ⟨N_bj⟩ over all the bin's particles (none: 0 neighbours);
+//   q6_3d  = ⟨q̄6_j⟩ over the bin's particles with 3D neighbours, the averaged 3D bond order
+//            (crystalline_order.hpp: FCC 0.57 in any orientation, a dense liquid ≈ 0.2);
 //            n(y) from centroids in fine bins.
 // With the stress, the tractions the particles exert on each sidewall, from the wall contacts
 // themselves, per y bin of their contact points (columns: the wall at z = −Lz/2, at z = +Lz/2):
@@ -120,6 +122,11 @@ class CrossSectionAccumulator {
   std::vector<std::complex<double>> psi2_sum_;         // Σ_samples Ψ2
   std::vector<double> neighbour_sum_;                  // Σ_samples Σ_j N_bj over the bin's particles
   bool anisotropy_complete_ = true;                    // false: the set started before Ψ2 and N_b were kept
+  std::vector<double> crystal_sum_, crystal_count_;    // Σ_samples Σ_j q̄6_j, and the particles counted
+  bool crystal_complete_ = true;                       // false: the set started before q̄6 was kept
+  // The flag of a sum that older checkpoints lack (nullptr for the others).
+  template <class Self>
+  static auto* completeness_of(Self& a, const std::string& sum);
   std::vector<double> fine_counts_;
 };
 
