@@ -13,10 +13,12 @@
 //      its scene alone (the order closure, with the prediction band); every steady scene with the
 //      nonlocal rheology beside the local one (A fitted to the training scenes' creeping beds), and
 //      leave-one-scene-out with it over the scenes with a creeping bed;
-//   5. draw the paper's figures and the runs' flow histories into ./granflow-demo;
-//   6. with --report, write every table of 1–4 into a markdown report; with --readme, the summary
-//      of the in-sample and held-out validations, the scene-alone table and the nonlocal table
-//      into the document's generated blocks.
+//   5. the reference paper's claims one by one, each with its number on the shipped DEM data
+//      (pipeline/paper_claims.hpp);
+//   6. draw the paper's figures and the runs' flow histories into ./granflow-demo;
+//   7. with --report, write every table of 1–5 into a markdown report; with --readme, the summary
+//      of the in-sample and held-out validations, the scene-alone table, the nonlocal table and
+//      the claims table into the document's generated blocks.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,6 +34,7 @@
 #include "granflow/io/provenance.hpp"
 #include "granflow/pipeline/leave_one_out.hpp"
 #include "granflow/pipeline/nonlocal_amplitude_fit.hpp"
+#include "granflow/pipeline/paper_claims.hpp"
 #include "granflow/pipeline/rheology_from_data.hpp"
 #include "granflow/pipeline/shipped_data.hpp"
 #include "table_cell.hpp"
@@ -328,7 +331,17 @@ class Demo {
           nonlocal_loo_);
   }
 
-  // 5. The paper's figures and the runs' flow histories.
+  // 5. The paper's claims on the shipped DEM data (the model check: the invariant fit's own bins).
+  void compare_with_paper() {
+    const fitting::ModelCheck check =
+        fitting::check_model(invariant_.result.file.rheology, invariant_.selection.flowing, 0.1);
+    claims_ = pipeline::paper_claims(shipped_.steady, invariant_.result.file, check);
+    report_.section("the reference paper's claims one by one, on the steady shipped DEM profiles at N = 4500, "
+                    "beta = 28 deg (the model check is in sample: the invariant fit's own bins)",
+                    [&](std::FILE* f) { std::fputs(pipeline::paper_claims_table(claims_).c_str(), f); });
+  }
+
+  // 6. The paper's figures and the runs' flow histories.
   void draw_figures(const fs::path& out) const {
     std::vector<ProfileRun> series;
     for (std::size_t r = 0; r < training_.size(); ++r)
@@ -361,7 +374,7 @@ class Demo {
     for (const auto& f : figures) std::printf("  %s\n", fs::path(f).filename().c_str());
   }
 
-  // 6. The generated documents: the report of every table, the README's summary block.
+  // 7. The generated documents: the report of every table, the README's summary block.
   void write_documents(const DemoOptions& options) const {
     if (!options.report_path.empty()) {
       const std::string md = report_.markdown(
@@ -383,6 +396,7 @@ class Demo {
       if (!leave_one_out_closure_.empty())
         replace_generated_block(options.readme_path, "scene-alone prediction",
                                 scene_alone_table(leave_one_out_dem_, leave_one_out_closure_, shipped_.steady));
+      replace_generated_block(options.readme_path, "paper claims", pipeline::paper_claims_table(claims_));
       std::printf("summary table: %s\n", options.readme_path.c_str());
     }
   }
@@ -407,6 +421,7 @@ class Demo {
   std::size_t steady_training_ = 0;  // of local_rows_, the fit's own scenes
   pipeline::ProfilesFit invariant_, continuum_;
   std::vector<NamedValidation> in_sample_, held_out_rows_;
+  std::vector<pipeline::PaperClaim> claims_;
   DemoReport report_;
 };
 
@@ -419,6 +434,7 @@ void run_demo(const DemoOptions& options) {
   demo.describe_data();
   demo.fit_both_measures();
   demo.validate();
+  demo.compare_with_paper();
   demo.draw_figures(fs::absolute("granflow-demo"));
   demo.write_documents(options);
 }

@@ -6,6 +6,7 @@ add_library(granflow_pipeline
   src/order_closure_fit.cpp
   src/nonlocal_amplitude_fit.cpp
   src/prediction_band.cpp
+  src/paper_claims.cpp
   src/leave_one_out.cpp
   src/shipped_data.cpp)
 target_include_directories(granflow_pipeline PUBLIC include)

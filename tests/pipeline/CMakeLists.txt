@@ -2,3 +2,4 @@ granflow_test(order_closure_fit_test SOURCES order_closure_fit_test.cpp LIBS gra
 granflow_test(leave_one_scene_out_test SOURCES leave_one_scene_out_test.cpp LIBS granflow_pipeline)
 granflow_test(prediction_band_test SOURCES prediction_band_test.cpp LIBS granflow_pipeline)
 granflow_test(nonlocal_amplitude_fit_test SOURCES nonlocal_amplitude_fit_test.cpp LIBS granflow_pipeline)
+granflow_test(paper_claims_test SOURCES paper_claims_test.cpp LIBS granflow_pipeline)
