@@ -361,9 +361,13 @@ class Demo {
       figures.push_back(parity_figure(points, file.rheology, file.measure, settings_.rules.disordered_q6_max,
                                       settings_.rules.ordered_q6_min, out.string()));
     }
+    // The q6 and vx cross-sections (the paper's Fig. 4 is μpw = 0.1's), training and held out.
     for (std::size_t r = 0; r < training_.size(); ++r)
       figures.push_back(cross_section_figure(series[r], out.string(),
                                              "cross_section_" + fs::path(shipped_.training.paths[r]).stem().string()));
+    for (std::size_t r = 0; r < held_out_.size(); ++r)
+      figures.push_back(cross_section_figure(all_series[training_.size() + r], out.string(),
+                                             "cross_section_" + fs::path(shipped_.held_out.paths[r]).stem().string()));
     // The flow histories of the shipped runs that kept one: steady when, and averaged over what.
     std::vector<HistoryRun> histories;
     for (const auto* set : {&training_, &held_out_})

@@ -93,10 +93,15 @@ std::string history_figure(const std::vector<HistoryRun>& runs, const std::strin
   return fig.render(folder, "flow_history");
 }
 
+// The paper's Fig. 3: the centre-line vx, φ, n, q6, τxy, γ̇, u and I of every run (points: DEM;
+// lines: the continuum prediction of vx, φ and q6 where the run has one).
 std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, const std::string& folder) {
-  GnuplotFigure fig(1400, 540);
-  std::ostringstream plot[4];
-  const char* panels[4] = {"v_x", "{/Symbol f}", "q_6", "n"};
+  GnuplotFigure fig(1400, 960);
+  constexpr int kPanels = 8;
+  // DEM columns of each run's data block (after y); n is drawn from its fine bins instead.
+  const char* fields[kPanels] = {"vx", "phi", nullptr, "q6", "shear_stress", "shear_rate", "u_rms", "inertial_number"};
+  const char* panels[kPanels] = {"v_x", "{/Symbol f}", "n", "q_6", "{/Symbol t}_{xy}", "dv_x/dy", "u", "I"};
+  std::ostringstream plot[kPanels];
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const io::Profiles& p = *runs[r].dem;
     std::string id = "run";
@@ -105,30 +110,40 @@ std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, cons
       return p.mean.count(name) ? to_vector(continuum::centre_line(p.z, p.mean.at(name)))
                                 : std::vector<double>(p.y.size(), NAN);
     };
-    fig.data(id, {to_vector(p.y), centre("vx"), centre("phi"), centre("q6")});
+    std::vector<std::vector<double>> columns = {to_vector(p.y)};
+    for (const char* field : fields)
+      if (field) columns.push_back(centre(field));
+    fig.data(id, columns);
     fig.data(id + "n", {to_vector(p.fine_y), to_vector(continuum::centre_line(p.z, p.fine_number_density))});
     std::string colour = " lc " + std::to_string(r + 1);
     std::string title = " title " + quoted(runs[r].label);
-    for (int c = 0; c < 3; ++c)
-      plot[c] << (r ? ", " : "") << "$" << id << " using " << c + 2 << ":1 with points pt 7 ps 0.6" << colour << title;
-    plot[3] << (r ? ", " : "") << "$" << id << "n using 2:1 with lines" << colour << title;
+    int column = 2;
+    for (int c = 0; c < kPanels; ++c) {
+      if (!fields[c]) {
+        plot[c] << (r ? ", " : "") << "$" << id << "n using 2:1 with lines" << colour << title;
+        continue;
+      }
+      plot[c] << (r ? ", " : "") << "$" << id << " using " << column++ << ":1 with points pt 7 ps 0.5" << colour << title;
+    }
     if (runs[r].prediction) {
       const io::Field& f = *runs[r].prediction;
       fig.data(id + "c", {to_vector(f.y), to_vector(continuum::centre_line(f.z, f.map("vx"))),
                           to_vector(continuum::centre_line(f.z, f.map("phi"))),
                           to_vector(continuum::centre_line(f.z, f.map("q6")))});
-      for (int c = 0; c < 3; ++c) plot[c] << ", $" << id << "c using " << c + 2 << ":1 with lines" << colour << " notitle";
+      const int predicted[3][2] = {{0, 2}, {1, 3}, {3, 4}};  // panel, column of the prediction block
+      for (const auto& [c, col] : predicted)
+        plot[c] << ", $" << id << "c using " << col << ":1 with lines" << colour << " notitle";
     }
   }
   std::ostringstream s;
-  s << "set multiplot layout 1,4 margins 0.05,0.98,0.3,0.92 spacing 0.05 title 'centre-line profiles (points: DEM, "
-       "lines: continuum)'\n"
+  s << "set multiplot layout 2,4 margins 0.05,0.98,0.17,0.94 spacing 0.05,0.1 title 'centre-line profiles (points: "
+       "DEM, lines: continuum), the paper''s Fig. 3'\n"
     << "set ylabel 'y/d'\nunset key\n";
   s << "set format x '%.3g'\nset xtics font ',8'\n";
-  for (int c = 0; c < 4; ++c) {
+  for (int c = 0; c < kPanels; ++c) {
     // One key for all panels, below them (the panels leave no room for seven runs), from the
     // v_x panel: DEM points.
-    if (c == 0) s << "set key at screen 0.5, screen 0.02 center bottom font ',9'\n";
+    if (c == 0) s << "set key at screen 0.5, screen 0.01 center bottom font ',9' maxrows 3\n";
     if (c == 1) s << "unset key\n";
     s << "set xlabel '" << panels[c] << "'\nplot " << plot[c].str() << "\n";
   }
