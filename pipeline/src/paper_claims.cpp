@@ -26,6 +26,14 @@ std::string by_wall_friction(const std::map<double, CentreLineMeasures>& series,
   return text;
 }
 
+// The largest value of a measure over the runs with μpw ≥ from.
+double largest_from(const std::map<double, CentreLineMeasures>& series, double from, double CentreLineMeasures::*field) {
+  double largest = 0.0;
+  for (const auto& [mu_pw, m] : series)
+    if (mu_pw >= from) largest = std::max(largest, m.*field);
+  return largest;
+}
+
 // Mean of v over the bins i with lo ≤ y_i < hi (NaN bins left out; NaN when none).
 double mean_over(const Eigen::VectorXd& y, const Eigen::VectorXd& v, double lo, double hi) {
   double sum = 0.0;
@@ -149,25 +157,19 @@ std::vector<PaperClaim> paper_claims(const std::vector<const io::Profiles*>& ste
                     verdict(std::abs(low.phi_depth_trend) <= 0.01 && high.phi_depth_trend >= 0.02),
                     "\\|Δφ\\| ≤ 0.01 at 1e-4, Δφ ≥ 0.02 at 0.15"});
   // Fig. 3c: layering.
-  double most_layered = 0.0;
-  for (const auto& [w, m] : series)
-    if (w >= 0.1) most_layered = std::max(most_layered, m.layering);
+  const double most_layered = largest_from(series, 0.1, &CentreLineMeasures::layering);
   claims.push_back({"Fig. 3c", "n(y) shows layering at high μpw and none at low",
                     "std/mean of n(y) in 0.05 d bins over the flowing layer: " +
                         by_wall_friction(series, &CentreLineMeasures::layering, "%.2f"),
                     verdict(most_layered >= 2.0 * low.layering), "at some μpw ≥ 0.1 at least twice that at 1e-4"});
   // Fig. 3d: q6 ≈ 1 mid-layer at high μpw.
-  double best_mid = 0.0;
-  for (const auto& [w, m] : series)
-    if (w >= 0.1) best_mid = std::max(best_mid, m.mid_layer_q6);
+  const double best_mid = largest_from(series, 0.1, &CentreLineMeasures::mid_layer_q6);
   claims.push_back({"Fig. 3d", "near-perfect in-plane order (q6 ≈ 1) in the middle of the flowing layer at μpw ≥ 0.1",
                     "largest centre-line q6 of the flowing layer: " +
                         by_wall_friction(series, &CentreLineMeasures::mid_layer_q6, "%.2f"),
                     verdict(best_mid >= 0.93, best_mid >= 0.8), "≥ 0.93 at some μpw ≥ 0.1 (partly: ≥ 0.8)"});
   // Fig. 3d: disordered surface.
-  double surface = 0.0;
-  for (const auto& [w, m] : series)
-    if (w >= 0.1) surface = std::max(surface, m.surface_q6);
+  const double surface = largest_from(series, 0.1, &CentreLineMeasures::surface_q6);
   claims.push_back({"Fig. 3d", "the material is disordered near the free surface",
                     "mean centre-line q6 within 2 d of the surface: " +
                         by_wall_friction(series, &CentreLineMeasures::surface_q6, "%.2f"),

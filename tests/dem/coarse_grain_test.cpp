@@ -62,18 +62,26 @@ TEST(CoarseGrain, SimpleCubicVolumeFractionIsPiOverSix) {
     for (std::size_t k = 1; k + 1 < grid.nz; ++k) EXPECT_NEAR(phi(i, k), kPi / 6.0, 0.005 * kPi / 6.0);
 }
 
-TEST(CoarseGrain, FccVolumeFractionIs07405) {
-  // FCC with touching spheres: cube side a = √2 d, four spheres per cube, φ = π/(3√2).
-  const double a = std::sqrt(2.0), L = 4 * a, W = 4 * a;
+// An FCC block of touching spheres (cube side a = √2 d, four spheres per cube), nx × ny × nz
+// cubes, x periodic over nx cubes, the walls nz cubes apart, shifted by `offset`.
+MeasurementFrame fcc_block(int nx, int ny, int nz, Vec3 offset) {
+  const double a = std::sqrt(2.0);
   MeasurementFrame f;
-  f.length = L;
-  f.width = W;
+  f.length = nx * a;
+  f.width = nz * a;
   const Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 6; ++j)
-      for (int k = 0; k < 4; ++k)
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k)
         for (const Vec3& b : basis)
-          add_particle(f, {(i + b.x) * a + 0.05, (j + b.y) * a + 0.21, -0.5 * W + (k + b.z) * a + 0.13});
+          add_particle(f, {(i + b.x) * a + offset.x, (j + b.y) * a + offset.y, -0.5 * f.width + (k + b.z) * a + offset.z});
+  return f;
+}
+
+TEST(CoarseGrain, FccVolumeFractionIs07405) {
+  // φ = π/(3√2).
+  const double a = std::sqrt(2.0), L = 4 * a, W = 4 * a;
+  const MeasurementFrame f = fcc_block(4, 6, 4, {0.05, 0.21, 0.13});
   BinGrid grid = BinGrid::make(L, W, 6 * a, a, a, 0.05);
   CrossSectionAccumulator acc(grid, options_for({"phi"}));
   acc.add_sample(f);
@@ -89,14 +97,7 @@ TEST(CoarseGrain, FccVolumeFractionIs07405) {
 // bins whose particles and their neighbours have whole shells (two bins in from the open faces).
 TEST(CoarseGrain, FccBlockHasTheFccBondOrderInItsInteriorBins) {
   const double a = std::sqrt(2.0), L = 4 * a, W = 8 * a;
-  MeasurementFrame f;
-  f.length = L;
-  f.width = W;
-  const Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 8; ++j)
-      for (int k = 0; k < 8; ++k)
-        for (const Vec3& b : basis) add_particle(f, {(i + b.x) * a, (j + b.y) * a + 0.2, -0.5 * W + (k + b.z) * a + 0.2});
+  const MeasurementFrame f = fcc_block(4, 8, 8, {0.0, 0.2, 0.2});
   BinGrid grid = BinGrid::make(L, W, 8 * a, a, a, 0.05);
   CrossSectionAccumulator acc(grid, options_for({"q6"}));
   acc.add_sample(f);
