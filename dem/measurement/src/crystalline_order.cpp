@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <complex>
-#include <numeric>
 
 namespace granflow::dem {
 namespace {
@@ -60,35 +59,73 @@ double invariant(const Harmonics& q) {
   return std::sqrt(4.0 * kPi / (2.0 * kL + 1.0) * sum);
 }
 
+// Cells of side ≥ cutoff over the frame's bounding box (x periodic over the length when it holds
+// three cells or more; otherwise one cell along x, every x compared by its minimum image).
+class CellGrid {
+ public:
+  CellGrid(const MeasurementFrame& frame, double cutoff) : length_(frame.length) {
+    lo_ = {0.0, INFINITY, INFINITY};
+    Vec3 hi{0.0, -INFINITY, -INFINITY};
+    for (const Vec3& p : frame.position) lo_.y = std::min(lo_.y, p.y), lo_.z = std::min(lo_.z, p.z), hi.y = std::max(hi.y, p.y), hi.z = std::max(hi.z, p.z);
+    const auto cells = [&](double extent) { return std::max(1, int(std::floor(extent / cutoff))); };
+    nx_ = length_ > 0.0 && cells(length_) >= 3 ? cells(length_) : 1;
+    ny_ = cells(hi.y - lo_.y), nz_ = cells(hi.z - lo_.z);
+    side_ = {nx_ > 1 ? length_ / nx_ : 1.0, (hi.y - lo_.y) / ny_ + 1e-12, (hi.z - lo_.z) / nz_ + 1e-12};
+    members_.resize(std::size_t(nx_) * std::size_t(ny_) * std::size_t(nz_));
+    for (std::size_t i = 0; i < frame.size(); ++i) members_[index(cell_of(frame.position[i]))].push_back(i);
+  }
+  // Calls visit(i) for the particles of the 27 cells around (and including) the cell of p.
+  template <class Visit>
+  void around(const Vec3& p, Visit&& visit) const {
+    const std::array<int, 3> c = cell_of(p);
+    for (int dx = (nx_ >= 3 ? -1 : 0); dx <= (nx_ >= 3 ? 1 : 0); ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int x = (c[0] + dx + nx_) % nx_, y = c[1] + dy, z = c[2] + dz;
+          if (y < 0 || y >= ny_ || z < 0 || z >= nz_) continue;
+          for (std::size_t i : members_[index({x, y, z})]) visit(i);
+        }
+  }
+
+ private:
+  std::array<int, 3> cell_of(const Vec3& p) const {
+    const double x = nx_ > 1 ? p.x - length_ * std::floor(p.x / length_) : 0.0;
+    return {std::min(nx_ - 1, int(x / side_.x)), std::min(ny_ - 1, int((p.y - lo_.y) / side_.y)),
+            std::min(nz_ - 1, int((p.z - lo_.z) / side_.z))};
+  }
+  std::size_t index(const std::array<int, 3>& c) const {
+    return (std::size_t(c[0]) * std::size_t(ny_) + std::size_t(c[1])) * std::size_t(nz_) + std::size_t(c[2]);
+  }
+  double length_;
+  Vec3 lo_, side_;
+  int nx_ = 1, ny_ = 1, nz_ = 1;
+  std::vector<std::vector<std::size_t>> members_;
+};
+
 }  // namespace
 
 std::vector<std::optional<double>> averaged_bond_order_q6(const MeasurementFrame& frame, double cutoff) {
   const std::size_t n = frame.size();
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return frame.position[a].y < frame.position[b].y; });
   // q_6m(j) = (1/N_j) Σ_k Y_6m(r̂_jk); Y_6m(−r̂) = Y_6m(r̂) (l even), so a bond adds the same to both ends.
   std::vector<Harmonics> q(n, Harmonics{});
   std::vector<std::vector<std::size_t>> neighbours(n);
   const double L = frame.length, cutoff2 = cutoff * cutoff;
-  for (std::size_t a = 0; a < n; ++a) {
-    const Vec3& pj = frame.position[order[a]];
-    for (std::size_t b = a + 1; b < n; ++b) {
-      const Vec3& pk = frame.position[order[b]];
-      const double dy = pk.y - pj.y;
-      if (dy >= cutoff) break;
+  const CellGrid cells(frame, cutoff);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3& pj = frame.position[j];
+    cells.around(pj, [&](std::size_t k) {
+      if (k <= j) return;  // each pair once
+      const Vec3& pk = frame.position[k];
       double dx = pk.x - pj.x;
       if (L > 0.0) dx -= L * std::round(dx / L);  // minimum image in periodic x
-      const double dz = pk.z - pj.z, r2 = dx * dx + dy * dy + dz * dz;
-      if (r2 >= cutoff2 || r2 == 0.0) continue;
+      const double dy = pk.y - pj.y, dz = pk.z - pj.z, r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= cutoff2 || r2 == 0.0) return;
       const double r = std::sqrt(r2);
       const Harmonics y = harmonics(dx / r, dy / r, dz / r);
-      const std::size_t j = order[a], k = order[b];
       for (int m = 0; m <= kL; ++m) q[j][std::size_t(m)] += y[std::size_t(m)], q[k][std::size_t(m)] += y[std::size_t(m)];
       neighbours[j].push_back(k);
       neighbours[k].push_back(j);
-    }
+    });
   }
   for (std::size_t j = 0; j < n; ++j)
     if (!neighbours[j].empty())
