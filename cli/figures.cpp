@@ -94,14 +94,30 @@ std::string history_figure(const std::vector<HistoryRun>& runs, const std::strin
 }
 
 // The paper's Fig. 3: the centre-line vx, φ, n, q6, τxy, γ̇, u and I of every run (points: DEM;
-// lines: the continuum prediction of vx, φ and q6 where the run has one).
+// lines: the continuum prediction of vx, φ and q6 where the run has one). A field no run has is
+// left out, and the panels fill one row up to four, two rows beyond.
 std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, const std::string& folder) {
-  GnuplotFigure fig(1400, 960);
-  constexpr int kPanels = 8;
-  // DEM columns of each run's data block (after y); n is drawn from its fine bins instead.
-  const char* fields[kPanels] = {"vx", "phi", nullptr, "q6", "shear_stress", "shear_rate", "u_rms", "inertial_number"};
-  const char* panels[kPanels] = {"v_x", "{/Symbol f}", "n", "q_6", "{/Symbol t}_{xy}", "dv_x/dy", "u", "I"};
-  std::ostringstream plot[kPanels];
+  struct Panel {
+    const char* field;  // nullptr: n from the fine bins
+    const char* label;
+  };
+  const Panel all[] = {{"vx", "v_x"},
+                       {"phi", "{/Symbol f}"},
+                       {nullptr, "n"},
+                       {"q6", "q_6"},
+                       {"shear_stress", "{/Symbol t}_{xy}"},
+                       {"shear_rate", "dv_x/dy"},
+                       {"u_rms", "u"},
+                       {"inertial_number", "I"}};
+  std::vector<Panel> panels;
+  for (const Panel& panel : all) {
+    bool measured = !panel.field;
+    for (const ProfileRun& run : runs) measured = measured || run.dem->mean.count(panel.field);
+    if (measured) panels.push_back(panel);
+  }
+  const int rows = panels.size() > 4 ? 2 : 1, columns = (int(panels.size()) + rows - 1) / rows;
+  GnuplotFigure fig(1400, rows == 2 ? 960 : 540);
+  std::vector<std::ostringstream> plot(panels.size());
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const io::Profiles& p = *runs[r].dem;
     std::string id = "run";
@@ -110,42 +126,41 @@ std::string centreline_profiles_figure(const std::vector<ProfileRun>& runs, cons
       return p.mean.count(name) ? to_vector(continuum::centre_line(p.z, p.mean.at(name)))
                                 : std::vector<double>(p.y.size(), NAN);
     };
-    std::vector<std::vector<double>> columns = {to_vector(p.y)};
-    for (const char* field : fields)
-      if (field) columns.push_back(centre(field));
-    fig.data(id, columns);
+    std::vector<std::vector<double>> data = {to_vector(p.y)};
+    for (const Panel& panel : panels)
+      if (panel.field) data.push_back(centre(panel.field));
+    fig.data(id, data);
     fig.data(id + "n", {to_vector(p.fine_y), to_vector(continuum::centre_line(p.z, p.fine_number_density))});
-    std::string colour = " lc " + std::to_string(r + 1);
-    std::string title = " title " + quoted(runs[r].label);
+    const std::string colour = " lc " + std::to_string(r + 1), title = " title " + quoted(runs[r].label);
     int column = 2;
-    for (int c = 0; c < kPanels; ++c) {
-      if (!fields[c]) {
-        plot[c] << (r ? ", " : "") << "$" << id << "n using 2:1 with lines" << colour << title;
-        continue;
-      }
-      plot[c] << (r ? ", " : "") << "$" << id << " using " << column++ << ":1 with points pt 7 ps 0.5" << colour << title;
+    for (std::size_t c = 0; c < panels.size(); ++c) {
+      const std::string from = panels[c].field ? " using " + std::to_string(column++) + ":1 with points pt 7 ps 0.5"
+                                               : "n using 2:1 with lines";
+      plot[c] << (r ? ", " : "") << "$" << id << from << colour << title;
     }
     if (runs[r].prediction) {
       const io::Field& f = *runs[r].prediction;
       fig.data(id + "c", {to_vector(f.y), to_vector(continuum::centre_line(f.z, f.map("vx"))),
                           to_vector(continuum::centre_line(f.z, f.map("phi"))),
                           to_vector(continuum::centre_line(f.z, f.map("q6")))});
-      const int predicted[3][2] = {{0, 2}, {1, 3}, {3, 4}};  // panel, column of the prediction block
-      for (const auto& [c, col] : predicted)
-        plot[c] << ", $" << id << "c using " << col << ":1 with lines" << colour << " notitle";
+      const std::pair<const char*, int> predicted[] = {{"vx", 2}, {"phi", 3}, {"q6", 4}};
+      for (std::size_t c = 0; c < panels.size(); ++c)
+        for (const auto& [field, col] : predicted)
+          if (panels[c].field && std::string(panels[c].field) == field)
+            plot[c] << ", $" << id << "c using " << col << ":1 with lines" << colour << " notitle";
     }
   }
   std::ostringstream s;
-  s << "set multiplot layout 2,4 margins 0.05,0.98,0.17,0.94 spacing 0.05,0.1 title 'centre-line profiles (points: "
-       "DEM, lines: continuum), the paper''s Fig. 3'\n"
+  s << "set multiplot layout " << rows << "," << columns << " margins 0.05,0.98," << (rows == 2 ? "0.17" : "0.3")
+    << ",0.92 spacing 0.05,0.1 title 'centre-line profiles (points: DEM, lines: continuum), the paper''s Fig. 3'\n"
     << "set ylabel 'y/d'\nunset key\n";
   s << "set format x '%.3g'\nset xtics font ',8'\n";
-  for (int c = 0; c < kPanels; ++c) {
+  for (std::size_t c = 0; c < panels.size(); ++c) {
     // One key for all panels, below them (the panels leave no room for seven runs), from the
     // v_x panel: DEM points.
     if (c == 0) s << "set key at screen 0.5, screen 0.01 center bottom font ',9' maxrows 3\n";
     if (c == 1) s << "unset key\n";
-    s << "set xlabel '" << panels[c] << "'\nplot " << plot[c].str() << "\n";
+    s << "set xlabel '" << panels[c].label << "'\nplot " << plot[c].str() << "\n";
   }
   s << "unset multiplot\n";
   fig.script(s.str());

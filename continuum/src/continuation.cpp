@@ -1,8 +1,10 @@
 #include "granflow/continuum/continuation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "granflow/continuum/anderson_acceleration.hpp"
 #include "granflow/continuum/cvode_transient_solver.hpp"
 #include "granflow/continuum/kinsol_steady_solver.hpp"
 #include "granflow/io/error.hpp"
@@ -72,17 +74,37 @@ void solve_at_frozen_phi(MomentumBalance& problem, Eigen::VectorXd& u, const Con
   steady_solve(problem, u, options, stats, newton ? *newton : own);
 }
 
+// φ = G(φ), G the φ(I) of the flow solved at φ, by Anderson acceleration (anderson_acceleration.hpp,
+// undamped, depth 3): the plain update converges linearly at a rate that nears 1 where φ(I) is
+// steep and the flow depends strongly on φ (0.91 per update on some fits, past 50 updates), the
+// accelerated one in a few. An accelerated φ is kept within [0, φmax] of each cell's law; one the
+// flow cannot be solved at (Newton and the fallback fail) is replaced by the plain update, and the
+// history restarted.
 void solve_level(MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
                  SolverStats& stats, std::unique_ptr<KinsolSteadySolver>* newton) {
+  constexpr int kPhiAccelerationDepth = 3;
   std::unique_ptr<KinsolSteadySolver> own;
   std::unique_ptr<KinsolSteadySolver>& solver = newton ? *newton : own;
+  AndersonAcceleration acceleration(kPhiAccelerationDepth, 1.0);
+  Eigen::VectorXd plain, u_last;  // the last plain update and the flow it came from
   for (int iteration = 0; iteration < options.max_phi_iterations; ++iteration) {
-    steady_solve(problem, u, options, stats, solver);
+    try {
+      steady_solve(problem, u, options, stats, solver);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::no_solution || plain.size() == 0 || !acceleration.restart()) throw;
+      u = u_last;
+      problem.set_phi(plain);
+      steady_solve(problem, u, options, stats, solver);
+    }
     ++stats.phi_iterations;
     Eigen::VectorXd phi = problem.phi_from_flow(u.data());
     double change = (phi - problem.phi()).cwiseAbs().maxCoeff();
     if (change <= options.tolerance) return;  // φ(I) and P consistent with u
-    problem.set_phi(phi);
+    plain = phi;
+    u_last = u;
+    Eigen::VectorXd next = acceleration.next(problem.phi(), phi - problem.phi());
+    for (int c = 0; c < next.size(); ++c) next[c] = std::clamp(next[c], 0.0, problem.spec().cell_laws[c].phi(0.0));
+    problem.set_phi(next);
   }
   std::ostringstream s;
   s << "no steady state found: φ(I) and the pressure did not settle in " << options.max_phi_iterations

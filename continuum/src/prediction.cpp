@@ -220,18 +220,35 @@ void solve_at_rest(SteadySolve& s) {
     s.rebuild_at(s.H * (s.particle_volume / (s.p.length * full_width_volume(s.reduced, s.p.width))), s.phi);
 }
 
+// The mass balance H = F(H), F(H) = H V_particles/(Lx ∫∫ φ) at the flow of height H. Its plain
+// iteration converges linearly at the rate F′(H), which approaches 1 where φ(I) is steep in the
+// flow's depth (0.74 per step on an ordered bed, 90 steps to 1e-12). With two iterates the secant
+// step on r(H) = F(H) − H,
+//   H_new = H − r (H − H_prev) / (r − r_prev),
+// is taken when it is finite and moves no more than ten plain steps; otherwise the plain step F(H).
+double next_height(double H, double F, double H_prev, double F_prev, bool have_prev) {
+  const double r = F - H, r_prev = F_prev - H_prev;
+  if (!have_prev || r == r_prev) return F;
+  const double secant = H - r * (H - H_prev) / (r - r_prev);
+  if (!std::isfinite(secant) || !(secant > 0.0) || std::abs(secant - H) > 10.0 * std::abs(r)) return F;
+  return secant;
+}
+
 // The steady flow: continuation of the regularisation from the Bagnold guess, then the mass
-// balance for H, each new height re-solved at the final ε — by Newton from the last height's
-// state, or where Newton cannot follow, by the continuation again from that state.
+// balance for H (next_height), each new height re-solved at the final ε — by Newton from the last
+// height's state, or where Newton cannot follow, by the continuation again from that state.
 ContinuationResult solve_flowing(SteadySolve& s, const ContinuationOptions& copt) {
   s.reduced.set_phi(s.phi);
   std::unique_ptr<KinsolSteadySolver> newton;
   ContinuationResult cr = solve_with_continuation(s.reduced, s.u, copt, &newton);
+  double H_prev = 0.0, F_prev = 0.0;
   for (int iteration = 0; s.height_from_count; ++iteration) {
-    const double H_new = s.height_for_mass();
-    if (std::abs(H_new - s.H) <= 1e-12 * s.H) break;
+    const double F = s.height_for_mass();
+    if (std::abs(F - s.H) <= 1e-12 * s.H) break;
     if (iteration == 50)
       throw Error("no steady state found: the height from the particle count did not settle", ErrorKind::no_solution);
+    const double H_new = next_height(s.H, F, H_prev, F_prev, iteration > 0);
+    H_prev = s.H, F_prev = F;
     Eigen::VectorXd phi_kept = s.reduced.phi();
     s.u *= std::pow(H_new / s.H, 1.5);  // the Bagnold scaling of the velocity with depth
     s.rebuild_at(H_new, phi_kept);

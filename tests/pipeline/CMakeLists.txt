@@ -3,3 +3,4 @@ granflow_test(leave_one_scene_out_test SOURCES leave_one_scene_out_test.cpp LIBS
 granflow_test(prediction_band_test SOURCES prediction_band_test.cpp LIBS granflow_pipeline)
 granflow_test(nonlocal_amplitude_fit_test SOURCES nonlocal_amplitude_fit_test.cpp LIBS granflow_pipeline)
 granflow_test(paper_claims_test SOURCES paper_claims_test.cpp LIBS granflow_pipeline)
+granflow_test(slow_fixed_points_test SOURCES slow_fixed_points_test.cpp LIBS granflow_pipeline)

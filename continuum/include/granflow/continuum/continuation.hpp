@@ -59,8 +59,8 @@ ContinuationResult solve_with_continuation(MomentumBalance& problem, Eigen::Vect
 void solve_at_frozen_phi(MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
                          SolverStats& stats, std::unique_ptr<KinsolSteadySolver>* newton = nullptr);
 
-// One level: the steady state at the problem's current ε with φ(I) converged (the KINSOL set-up
-// as above).
+// One level: the steady state at the problem's current ε with φ(I) converged, the φ update
+// Anderson-accelerated (continuation.cpp; the KINSOL set-up as above).
 void solve_level(MomentumBalance& problem, Eigen::VectorXd& u, const ContinuationOptions& options,
                  SolverStats& stats, std::unique_ptr<KinsolSteadySolver>* newton = nullptr);
 
