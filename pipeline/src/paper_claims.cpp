@@ -108,7 +108,8 @@ CentreLineMeasures centre_line_measures(const io::Profiles& p) {
 }
 
 std::vector<PaperClaim> paper_claims(const std::vector<const io::Profiles*>& steady,
-                                     const fitting::RheologyFile& fit, const fitting::ModelCheck& check) {
+                                     const fitting::RheologyFile& fit, const fitting::ModelCheck& check,
+                                     const fitting::ModelCheck& held_out) {
   std::map<double, CentreLineMeasures> series;  // by μpw
   for (const io::Profiles* p : steady)
     if (p->scene.particles.count == 4500 && p->scene.channel.inclination_deg == 28.0)
@@ -204,9 +205,11 @@ std::vector<PaperClaim> paper_claims(const std::vector<const io::Profiles*>& ste
   claims.push_back({"Fig. 6", "the q6-weighted model gives μ and φ within ±10 % for all bins",
                     format("%.0f %%", 100 * check.mu_within) + " of " + std::to_string(check.n_bins) +
                         " flowing bins within 10 % in μ, " + format("%.0f %%", 100 * check.phi_within) + " in φ, " +
-                        format("%.0f %%", 100 * check.both_within) + " in both (in sample)",
+                        format("%.0f %%", 100 * check.both_within) + " in both (in sample); held out: " +
+                        format("%.0f %%", 100 * held_out.mu_within) + ", " + format("%.0f %%", 100 * held_out.phi_within) +
+                        ", " + format("%.0f %%", 100 * held_out.both_within) + " of " + std::to_string(held_out.n_bins),
                     verdict(check.both_within >= 0.95, check.both_within >= 0.75),
-                    "≥ 95 % of bins in both (partly: ≥ 75 %)"});
+                    "≥ 95 % of the fit's bins in both (partly: ≥ 75 %)"});
   return claims;
 }
 

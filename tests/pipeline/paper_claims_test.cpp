@@ -74,7 +74,7 @@ TEST(PaperClaims, ShippedDataGiveEveryClaimARow) {
   fit.rheology.ordered = {0.94, 0.33, 0.56, 0.38, 0.67, 0.08, 1.18};
   fitting::ModelCheck check;
   check.n_bins = 100, check.mu_within = 1.0, check.phi_within = 1.0, check.both_within = 1.0;
-  const std::vector<PaperClaim> claims = paper_claims(data.steady, fit, check);
+  const std::vector<PaperClaim> claims = paper_claims(data.steady, fit, check, check);
   EXPECT_EQ(claims.size(), 13u);
   for (const PaperClaim& c : claims) {
     EXPECT_FALSE(c.source.empty());

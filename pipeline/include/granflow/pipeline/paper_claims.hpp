@@ -19,7 +19,8 @@
 //   walls against centre the mean q6 of the two wall columns and of the centre line over the
 //                       flowing layer;
 // and from the fit in the paper's invariant measure: its Table I parameters and the model check
-// (the fraction of flowing bins with μ and φ within ±10 %, fitting/model_check.hpp).
+// (the fraction of flowing bins with μ and φ within ±10 %, fitting/model_check.hpp) on the fit's
+// own bins (the paper's check: its verdict) and on those of the held-out scenes.
 // Each claim's verdict rule is stated in the table's row.
 #include <string>
 #include <vector>
@@ -42,10 +43,12 @@ struct PaperClaim {
 };
 
 // The claims on the series (steady profiles; those not at N = 4500, β = 28° are left out), with the
-// invariant-measure fit and its model check over the fit's flowing bins. Throws bad_input if the
-// series lacks either end case (μpw = 1e-4 and 0.15).
+// invariant-measure fit and its model check over the fit's flowing bins (in sample) and over the
+// held-out scenes' flowing bins. Throws bad_input if the series lacks either end case
+// (μpw = 1e-4 and 0.15).
 std::vector<PaperClaim> paper_claims(const std::vector<const io::Profiles*>& steady,
-                                     const fitting::RheologyFile& invariant_fit, const fitting::ModelCheck& check);
+                                     const fitting::RheologyFile& invariant_fit, const fitting::ModelCheck& in_sample,
+                                     const fitting::ModelCheck& held_out);
 
 // The same as a markdown table.
 std::string paper_claims_table(const std::vector<PaperClaim>& claims);
