@@ -259,6 +259,36 @@ TEST(CoarseGrain, CheckpointWithoutTheAnisotropySumsResumes) {
   EXPECT_TRUE(same(fresh.finish().maps.at("q6_in_layer_neighbours"), s.maps.at("q6_in_layer_neighbours")));
 }
 
+// The same for the sums of q6_3d (checkpoints written before it was measured): a begun set writes
+// q6_3d as NaN and keeps every other order map, a set not yet begun measures it from its first
+// sample; a later save of the begun set still lacks the sums, so its next resume knows it too.
+TEST(CoarseGrain, CheckpointWithoutTheCrystallineOrderSumsResumes) {
+  MeasurementFrame f = testing::hexagonal_layer(10.0, 8, 2.4, 0.3, 0.1);
+  BinGrid grid = BinGrid::make(10.0, f.width, 4.0, 1.0, f.width / 4, 0.05);
+  granflow::testing::ScratchFolder dir;
+  CrossSectionAccumulator acc(grid, options_for({"q6"}));
+  acc.add_sample(f);
+  const SetFields s = acc.finish();
+  ASSERT_TRUE(std::isfinite(s.maps.at("q6_3d")(2, 1)));
+  save_now_and_without(acc, dir, "set", {"crystal_sum", "crystal_count"});
+  CrossSectionAccumulator resumed(grid, options_for({"q6"}));
+  resumed.load(io::Hdf5Reader(dir.file("set_old.h5"), "test", 1), "/set");
+  const SetFields without = resumed.finish();
+  EXPECT_TRUE(without.maps.at("q6_3d").array().isNaN().all());
+  EXPECT_EQ(without.maps.at("q6_in_layer_neighbours")(2, 1), s.maps.at("q6_in_layer_neighbours")(2, 1));
+  {
+    io::Hdf5Writer again(dir.file("again.h5"), "test", 1);
+    resumed.save(again, "/set");
+    again.close();
+  }
+  EXPECT_FALSE(io::Hdf5Reader(dir.file("again.h5"), "test", 1).has("/set/crystal_sum"));
+  save_now_and_without(CrossSectionAccumulator(grid, options_for({"q6"})), dir, "empty", {"crystal_sum", "crystal_count"});
+  CrossSectionAccumulator fresh(grid, options_for({"q6"}));
+  fresh.load(io::Hdf5Reader(dir.file("empty_old.h5"), "test", 1), "/set");
+  fresh.add_sample(f);
+  EXPECT_EQ(fresh.finish().maps.at("q6_3d")(2, 1), s.maps.at("q6_3d")(2, 1));
+}
+
 TEST(CoarseGrain, SegmentFractionsSumToOneInsideTheGrid) {
   BinGrid grid = BinGrid::make(10.0, 6.0, 10.0, 0.5, 0.3, 0.05);
   std::mt19937_64 rng(5);
