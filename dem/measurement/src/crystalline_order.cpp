@@ -108,7 +108,8 @@ std::vector<std::optional<double>> averaged_bond_order_q6(const MeasurementFrame
   const std::size_t n = frame.size();
   // q_6m(j) = (1/N_j) Σ_k Y_6m(r̂_jk); Y_6m(−r̂) = Y_6m(r̂) (l even), so a bond adds the same to both ends.
   std::vector<Harmonics> q(n, Harmonics{});
-  std::vector<std::vector<std::size_t>> neighbours(n);
+  std::vector<int> count(n, 0);                    // N_j
+  std::vector<std::pair<std::size_t, std::size_t>> bonds;
   const double L = frame.length, cutoff2 = cutoff * cutoff;
   const CellGrid cells(frame, cutoff);
   for (std::size_t j = 0; j < n; ++j) {
@@ -123,22 +124,22 @@ std::vector<std::optional<double>> averaged_bond_order_q6(const MeasurementFrame
       const double r = std::sqrt(r2);
       const Harmonics y = harmonics(dx / r, dy / r, dz / r);
       for (int m = 0; m <= kL; ++m) q[j][std::size_t(m)] += y[std::size_t(m)], q[k][std::size_t(m)] += y[std::size_t(m)];
-      neighbours[j].push_back(k);
-      neighbours[k].push_back(j);
+      ++count[j], ++count[k];
+      bonds.emplace_back(j, k);
     });
   }
   for (std::size_t j = 0; j < n; ++j)
-    if (!neighbours[j].empty())
-      for (auto& value : q[j]) value /= double(neighbours[j].size());
+    if (count[j] > 0)
+      for (auto& value : q[j]) value /= double(count[j]);
   // q̄_6m(j) = (q_6m(j) + Σ_k q_6m(k)) / (1 + N_j), then the rotational invariant.
+  std::vector<Harmonics> sum = q;
+  for (const auto& [j, k] : bonds)
+    for (int m = 0; m <= kL; ++m) sum[j][std::size_t(m)] += q[k][std::size_t(m)], sum[k][std::size_t(m)] += q[j][std::size_t(m)];
   std::vector<std::optional<double>> q6(n);
   for (std::size_t j = 0; j < n; ++j) {
-    if (neighbours[j].empty()) continue;
-    Harmonics mean = q[j];
-    for (std::size_t k : neighbours[j])
-      for (int m = 0; m <= kL; ++m) mean[std::size_t(m)] += q[k][std::size_t(m)];
-    for (auto& value : mean) value /= double(neighbours[j].size() + 1);
-    q6[j] = invariant(mean);
+    if (count[j] == 0) continue;
+    for (auto& value : sum[j]) value /= double(count[j] + 1);
+    q6[j] = invariant(sum[j]);
   }
   return q6;
 }
