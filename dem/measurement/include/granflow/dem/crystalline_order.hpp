@@ -22,7 +22,8 @@
 namespace granflow::dem {
 
 // The 3D neighbour cut-off in diameters: the first minimum of the 3D g(r) of the ordered channel
-// flows (1.29–1.35 d in the fixed bed and the ordered layer of the μpw = 0.15 snapshots),
+// flows (its smoothed minimum at 1.29–1.35 d in five of six samples of the fixed bed and the
+// ordered layer in three μpw = 0.15 snapshot frames, 1.45 d in the sixth),
 // between the first shell at d and the second (√2 d in FCC): it holds the 12 neighbours of FCC.
 inline constexpr double kCrystallineCutoff = 1.3;
 
