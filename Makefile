@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps deps-lammps deps-bench configure build test test-slow bench bench-report bench-fit-scipy demo rheology clean
+.PHONY: all deps deps-lammps deps-bench deps-data configure build test test-slow bench bench-report bench-fit-scipy demo rheology clean
 
 all: build
 
@@ -15,6 +15,9 @@ deps-lammps:
 
 deps-bench:
 	@bash scripts/dependencies.sh bench
+
+deps-data:
+	@bash scripts/dependencies.sh data
 
 $(BUILD)/CMakeCache.txt: | deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) || (rm -f $@; false)

@@ -12,6 +12,8 @@ twice keeps its last copy), in step order, with
     digits: what `granflow remeasure` and `granflow profiles` read (no contacts: a stress cannot be
     re-measured from positions).
 Compress the result with `xz -9` to commit it; `xz -dk` gives back the dump.
+
+Needs h5py and numpy (`make deps-data`).
 """
 import argparse
 import sys

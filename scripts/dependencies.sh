@@ -2,7 +2,8 @@
 # The one list of granflow's system dependencies (Debian 12 packages) and their installer.
 # `make deps` runs this: it installs the missing packages with apt-get when run as root and
 # otherwise prints the exact apt-get line and fails. Extra groups: `lammps` (make deps-lammps),
-# `bench` (make deps-bench: scipy for bench/fit_scipy.py, run with /usr/bin/python3).
+# `bench` (make deps-bench: scipy for bench/fit_scipy.py, run with /usr/bin/python3), `data`
+# (make deps-data: h5py and numpy for the data scripts scripts/*.py).
 set -euo pipefail
 
 packages=(
@@ -24,6 +25,9 @@ if [[ "${1:-}" == "lammps" ]]; then
 fi
 if [[ "${1:-}" == "bench" ]]; then
   packages=(python3-scipy python3-numpy)
+fi
+if [[ "${1:-}" == "data" ]]; then
+  packages=(python3-h5py python3-numpy)
 fi
 
 missing=()

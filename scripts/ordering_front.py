@@ -9,6 +9,8 @@ below H − 1 (H the top of the highest bin with phi >= 0.3): the largest q6 and
 with q6 >= 0.5 (the in-layer order front); from the twin, the largest q6_3d and the lowest and
 highest bins with q6_3d >= 0.3 (the crystal: disordered bins read 0.15-0.24, the ordered layer
 0.36-0.40; docs/physics.md).
+
+Needs h5py and numpy (`make deps-data`).
 """
 import os
 import sys
