@@ -27,9 +27,7 @@
 #include "commands.hpp"
 #include "demo_report.hpp"
 #include "figures.hpp"
-#include "granflow/fitting/bin_selection.hpp"
 #include "granflow/fitting/model_check.hpp"
-#include "granflow/fitting/profile_data.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/atomic_file.hpp"
 #include "granflow/io/error.hpp"
@@ -339,15 +337,8 @@ class Demo {
   void compare_with_paper() {
     const fitting::Rheology& rheology = invariant_.result.file.rheology;
     const fitting::ModelCheck in_sample = fitting::check_model(rheology, invariant_.selection.flowing, 0.1);
-    fitting::FitData held_out_bins;
-    for (std::size_t r = 0; r < held_out_.size(); ++r) {
-      if (held_out_[r]->steady_state != io::SteadyState::reached) continue;
-      const fitting::FitData bins =
-          fitting::profile_bins(*held_out_[r], shipped_.held_out.paths[r], fitting::FrictionMeasure::invariant);
-      held_out_bins.insert(held_out_bins.end(), bins.begin(), bins.end());
-    }
     const fitting::ModelCheck held_out =
-        fitting::check_model(rheology, fitting::select_bins(held_out_bins, settings_.rules).flowing, 0.1);
+        pipeline::model_check_of(held_out_, shipped_.held_out.paths, rheology, settings_.rules);
     claims_ = pipeline::paper_claims(shipped_.steady, invariant_.result.file, in_sample, held_out);
     report_.section("the reference paper's claims one by one, on the steady shipped DEM profiles at N = 4500, "
                     "beta = 28 deg",

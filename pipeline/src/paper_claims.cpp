@@ -6,6 +6,7 @@
 #include <map>
 
 #include "granflow/continuum/validation.hpp"
+#include "granflow/fitting/profile_data.hpp"
 #include "granflow/io/error.hpp"
 
 namespace granflow::pipeline {
@@ -211,6 +212,18 @@ std::vector<PaperClaim> paper_claims(const std::vector<const io::Profiles*>& ste
                     verdict(check.both_within >= 0.95, check.both_within >= 0.75),
                     "≥ 95 % of the fit's bins in both (partly: ≥ 75 %)"});
   return claims;
+}
+
+fitting::ModelCheck model_check_of(const std::vector<const io::Profiles*>& profiles,
+                                   const std::vector<std::string>& sources, const fitting::Rheology& rheology,
+                                   const fitting::SelectionRules& rules) {
+  fitting::FitData bins;
+  for (std::size_t r = 0; r < profiles.size(); ++r) {
+    if (profiles[r]->steady_state != io::SteadyState::reached) continue;
+    const fitting::FitData more = fitting::profile_bins(*profiles[r], sources[r], fitting::FrictionMeasure::invariant);
+    bins.insert(bins.end(), more.begin(), more.end());
+  }
+  return fitting::check_model(rheology, fitting::select_bins(bins, rules).flowing, 0.1);
 }
 
 std::string paper_claims_table(const std::vector<PaperClaim>& claims) {

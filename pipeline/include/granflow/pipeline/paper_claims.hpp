@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/fitting/bin_selection.hpp"
 #include "granflow/fitting/model_check.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/profiles_file.hpp"
@@ -49,6 +50,13 @@ struct PaperClaim {
 std::vector<PaperClaim> paper_claims(const std::vector<const io::Profiles*>& steady,
                                      const fitting::RheologyFile& invariant_fit, const fitting::ModelCheck& in_sample,
                                      const fitting::ModelCheck& held_out);
+
+// The paper's model check (fitting/model_check.hpp, ±10 %) of a rheology over the flowing bins of
+// the steady profiles among these (sources name them), in the invariant measure, selected by the
+// rules: the held-out counterpart of the check on a fit's own bins.
+fitting::ModelCheck model_check_of(const std::vector<const io::Profiles*>& profiles,
+                                   const std::vector<std::string>& sources, const fitting::Rheology& rheology,
+                                   const fitting::SelectionRules& rules);
 
 // The same as a markdown table.
 std::string paper_claims_table(const std::vector<PaperClaim>& claims);
