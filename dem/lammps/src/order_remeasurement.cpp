@@ -15,10 +15,6 @@
 namespace granflow::dem {
 namespace {
 
-// The maps the order measurement writes (CrossSectionAccumulator::finish_order).
-const std::vector<std::string> kOrderMaps = {"q6",      "q6_local", "q6_excluded_fraction",   "q6_noise_floor",
-                                             "q6_local_noise_floor", "q6_psi2",  "q6_in_layer_neighbours", "q6_3d"};
-
 double measurement_value(const io::Profiles& profiles, const std::string& name) {
   const auto it = profiles.measurement.find(name);
   if (it == profiles.measurement.end() || !std::isfinite(it->second))
@@ -151,8 +147,9 @@ OrderRemeasurement remeasure_order(const io::Profiles& profiles, const std::vect
     sets.push_back(accumulator.finish());
   }
   const io::Profiles order = combine_sets(grid, sets);
-  for (const std::string& name : kOrderMaps) {
-    out.profiles.mean[name] = order.mean.at(name);
+  // The accumulator asked for q6 alone returns the order maps and nothing else (finish_order).
+  for (const auto& [name, mean] : order.mean) {
+    out.profiles.mean[name] = mean;
     out.profiles.std[name] = order.std.at(name);
   }
   out.profiles.measurement["q6_cutoff"] = cutoff;
