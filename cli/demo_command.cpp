@@ -8,17 +8,19 @@
 //   3. print the invariant fit beside the paper's Table I, and the continuum fit;
 //   4. predict each training profile's own scene with its q6 map and compare with the DEM — with
 //      the continuum fit, the invariant fit and Table I — and, with the continuum fit, the
-//      held-out scenes that no fit has seen, and each steady profile (training and held out) with
+//      held-out scenes that no fit has seen, the later steady states of the shipped flows
+//      (data/profiles/later, held out in time), and each steady profile (training and held out) with
 //      the fit to the others (pipeline/leave_one_out.hpp), once with its own q6 map and once from
 //      its scene alone (the order closure, with the prediction band); every steady scene with the
 //      nonlocal rheology beside the local one (A fitted to the training scenes' creeping beds), and
 //      leave-one-scene-out with it over the scenes with a creeping bed;
-//   5. the reference paper's claims one by one, each with its number on the shipped DEM data
-//      (pipeline/paper_claims.hpp);
+//   5. the reference paper's claims one by one, each with its number on the shipped DEM data,
+//      each flow's latest steady state (pipeline/paper_claims.hpp);
 //   6. draw the paper's figures and the runs' flow histories into ./granflow-demo;
 //   7. with --report, write every table of 1–5 into a markdown report; with --readme, the summary
 //      of the in-sample and held-out validations, the scene-alone table, the nonlocal table and
 //      the claims table into the document's generated blocks.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -87,17 +89,33 @@ void print_comparison(std::FILE* out, const pipeline::ProfilesFit& fit, const fi
                  pipeline::kShippedMinBins);
 }
 
-// "N = 4500, Lx = 10, β = 28°, μpw = 0.15" for the summary table.
-std::string scene_cell(const io::Scene& scene) {
-  char text[96];
-  std::snprintf(text, sizeof text, "N = %lld, Lx = %g, β = %g°, μpw = %g", static_cast<long long>(scene.particles.count),
-                scene.channel.length, scene.channel.inclination_deg, scene.channel.wall_friction);
+// "N = 4500, Lx = 10, β = 28°, μpw = 0.15" for the tables; where the shipped data hold several
+// profiles of that flow (io::same_flow), which sets of the run this one averages: ", sets 21–25".
+std::string scene_cell(const io::Profiles& profile, const std::vector<const io::Profiles*>& shipped) {
+  const io::Scene& scene = profile.scene;
+  char text[128];
+  int n = std::snprintf(text, sizeof text, "N = %lld, Lx = %g, β = %g°, μpw = %g",
+                        static_cast<long long>(scene.particles.count), scene.channel.length,
+                        scene.channel.inclination_deg, scene.channel.wall_friction);
+  const auto twins = std::count_if(shipped.begin(), shipped.end(),
+                                   [&](const io::Profiles* p) { return io::same_flow(p->scene, scene); });
+  if (twins > 1) {
+    const auto at = [&](const char* key, double otherwise) {
+      const auto it = profile.measurement.find(key);
+      return it == profile.measurement.end() ? otherwise : it->second;
+    };
+    std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), ", sets %g–%g", at("first_set", 1.0),
+                  at("last_set", static_cast<double>(scene.run.sets)));
+  }
   return text;
 }
 
-// The README's results table: the in-sample rows (the scenes the fit saw) and the held-out ones.
+// The README's results table: the in-sample rows (the scenes the fit saw), the held-out ones and
+// the later steady states of the shipped flows; `flows` is every shipped profile (for the labels).
 std::string summary_table(const std::vector<NamedValidation>& in_sample, const std::vector<const io::Profiles*>& training,
-                          const std::vector<NamedValidation>& held_out, const std::vector<const io::Profiles*>& held_out_profiles) {
+                          const std::vector<NamedValidation>& held_out, const std::vector<const io::Profiles*>& held_out_profiles,
+                          const std::vector<NamedValidation>& later, const std::vector<const io::Profiles*>& later_profiles,
+                          const std::vector<const io::Profiles*>& flows) {
   std::string md = "| set | scene | vx L2 | centre-line L2 | flow-rate error | fixed bed DEM / continuum |\n"
                    "|---|---|---|---|---|---|\n";
   auto rows = [&](const char* set, const std::vector<NamedValidation>& v, const std::vector<const io::Profiles*>& p) {
@@ -106,16 +124,17 @@ std::string summary_table(const std::vector<NamedValidation>& in_sample, const s
       char line[256];
       const auto& rep = v[r].run.report;
       if (!v[r].run.failure.empty())
-        std::snprintf(line, sizeof line, "| %s | %s | no steady state | | | |\n", set, scene_cell(p[r]->scene).c_str());
+        std::snprintf(line, sizeof line, "| %s | %s | no steady state | | | |\n", set, scene_cell(*p[r], flows).c_str());
       else
         std::snprintf(line, sizeof line, "| %s | %s | %.1f %% | %.1f %% | %+.1f %% | %.2f / %.2f |\n", set,
-                      scene_cell(p[r]->scene).c_str(), 100 * rep.vx_rel_l2, 100 * rep.centreline_rel_l2,
+                      scene_cell(*p[r], flows).c_str(), 100 * rep.vx_rel_l2, 100 * rep.centreline_rel_l2,
                       100 * rep.flow_rate_rel_error, rep.fixed_bed_dem, rep.fixed_bed_continuum);
       md += line;
     }
   };
   rows("in-sample", in_sample, training);
   rows("held out", held_out, held_out_profiles);
+  rows("held out, later state", later, later_profiles);
   return md;
 }
 
@@ -123,7 +142,8 @@ std::string summary_table(const std::vector<NamedValidation>& in_sample, const s
 // own DEM q6 map and once from its scene file alone (the order closure).
 std::string scene_alone_table(const std::vector<NamedValidation>& with_dem_map,
                               const std::vector<NamedValidation>& scene_alone,
-                              const std::vector<const io::Profiles*>& profiles) {
+                              const std::vector<const io::Profiles*>& profiles,
+                              const std::vector<const io::Profiles*>& flows) {
   std::string md = "| scene (held out) | flow-rate error, DEM q6 map | flow-rate error, scene alone | σ_Q (fit), "
                    "scene alone | DEM within 2σ | vx L2, scene alone | q6 RMS, scene alone | fixed bed DEM / scene "
                    "alone |\n|---|---|---|---|---|---|---|---|\n";
@@ -133,10 +153,10 @@ std::string scene_alone_table(const std::vector<NamedValidation>& with_dem_map,
     const auto& dem = with_dem_map[r].run;
     const auto& alone = scene_alone[r].run;
     if (!dem.failure.empty() || !alone.failure.empty())
-      std::snprintf(line, sizeof line, "| %s | no steady state | | | | | | |\n", scene_cell(profiles[r]->scene).c_str());
+      std::snprintf(line, sizeof line, "| %s | no steady state | | | | | | |\n", scene_cell(*profiles[r], flows).c_str());
     else
       std::snprintf(line, sizeof line, "| %s | %+.1f %% | %+.1f %% | %s | %s | %.1f %% | %.3f | %.2f / %.2f |\n",
-                    scene_cell(profiles[r]->scene).c_str(), 100 * dem.report.flow_rate_rel_error,
+                    scene_cell(*profiles[r], flows).c_str(), 100 * dem.report.flow_rate_rel_error,
                     100 * alone.report.flow_rate_rel_error,
                     (table_cell(100 * alone.flow_rate_continuum_std / alone.report.flow_rate_dem, "%.1f") + " %").c_str(),
                     !alone.flow_rate_within_2sigma ? "" : *alone.flow_rate_within_2sigma ? "yes" : "no",
@@ -168,7 +188,7 @@ std::string tail_cell(const continuum::ValidationReport& r) {
 std::string nonlocal_table(const std::vector<NamedValidation>& local, const std::vector<NamedValidation>& nonlocal,
                            const std::vector<const io::Profiles*>& profiles, std::size_t training,
                            const std::vector<NamedValidation>& local_loo, const std::vector<NamedValidation>& nonlocal_loo,
-                           const std::vector<std::size_t>& loo_rows) {
+                           const std::vector<std::size_t>& loo_rows, const std::vector<const io::Profiles*>& flows) {
   std::string md = "| set | scene | A | fixed bed DEM / local / nonlocal | vx at 2, 4, 6 d below the DEM bed, DEM / nonlocal "
                    "| flow-rate error local / nonlocal | vx L2 local / nonlocal |\n|---|---|---|---|---|---|---|\n";
   for (std::size_t r = 0; r < nonlocal.size(); ++r) {
@@ -177,10 +197,10 @@ std::string nonlocal_table(const std::vector<NamedValidation>& local, const std:
     const auto& l = local[r].run;
     const auto& n = nonlocal[r].run;
     if (!l.failure.empty() || !n.failure.empty())
-      std::snprintf(line, sizeof line, "| %s | %s | | no steady state | | | |\n", set, scene_cell(profiles[r]->scene).c_str());
+      std::snprintf(line, sizeof line, "| %s | %s | | no steady state | | | |\n", set, scene_cell(*profiles[r], flows).c_str());
     else
       std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.2f / %.2f / %.2f | %s | %+.1f %% / %+.1f %% | %.1f %% / %.1f %% |\n",
-                    set, scene_cell(profiles[r]->scene).c_str(), n.prediction.nonlocal_amplitude, n.report.fixed_bed_dem,
+                    set, scene_cell(*profiles[r], flows).c_str(), n.prediction.nonlocal_amplitude, n.report.fixed_bed_dem,
                     l.report.fixed_bed_continuum, n.report.fixed_bed_continuum, tail_cell(n.report).c_str(),
                     100 * l.report.flow_rate_rel_error, 100 * n.report.flow_rate_rel_error, 100 * l.report.vx_rel_l2,
                     100 * n.report.vx_rel_l2);
@@ -194,7 +214,7 @@ std::string nonlocal_table(const std::vector<NamedValidation>& local, const std:
     char line[400];
     const auto& l = local_loo[loo_rows[r]].run;
     const auto& n = nonlocal_loo[r].run;
-    const std::string scene = scene_cell(profiles[loo_rows[r]]->scene);
+    const std::string scene = scene_cell(*profiles[loo_rows[r]], flows);
     if (!l.failure.empty() || !n.failure.empty())
       std::snprintf(line, sizeof line, "| %s | | no steady state | | |\n", scene.c_str());
     else
@@ -220,6 +240,7 @@ class Demo {
         shipped_(pipeline::read_shipped_data(data)),
         training_(shipped_.training.pointers()),
         held_out_(shipped_.held_out.pointers()),
+        later_(shipped_.later.pointers()),
         settings_(pipeline::shipped_fit_settings(paper_)) {}
 
   // 1. What the shipped training data are.
@@ -278,6 +299,12 @@ class Demo {
       held_out_rows_ = pipeline::validate_each(held_out_, shipped_.held_out.paths, file);
       table("validation on held-out scenes (data/profiles/validation, not in any fit), continuum-measure fit",
             held_out_rows_);
+    }
+    if (!later_.empty()) {
+      later_rows_ = pipeline::validate_each(later_, shipped_.later.paths, file);
+      table("validation on later steady states of the shipped flows (data/profiles/later, not in any fit), "
+            "continuum-measure fit",
+            later_rows_);
     }
     if (shipped_.steady.size() >= 3) {
       leave_one_out_dem_ = pipeline::leave_one_out(shipped_.steady, shipped_.steady_paths,
@@ -339,8 +366,8 @@ class Demo {
     const fitting::ModelCheck in_sample = fitting::check_model(rheology, invariant_.selection.flowing, 0.1);
     const fitting::ModelCheck held_out =
         pipeline::model_check_of(held_out_, shipped_.held_out.paths, rheology, settings_.rules);
-    claims_ = pipeline::paper_claims(shipped_.steady, invariant_.result.file, in_sample, held_out);
-    report_.section("the reference paper's claims one by one, on the steady shipped DEM profiles at N = 4500, "
+    claims_ = pipeline::paper_claims(flows(), invariant_.result.file, in_sample, held_out);
+    report_.section("the reference paper's claims one by one, on the latest steady shipped DEM profile of each flow at N = 4500, "
                     "beta = 28 deg",
                     [&](std::FILE* f) { std::fputs(pipeline::paper_claims_table(claims_).c_str(), f); });
   }
@@ -397,19 +424,27 @@ class Demo {
     }
     if (!options.readme_path.empty()) {
       replace_generated_block(options.readme_path, "validation summary",
-                              summary_table(in_sample_, training_, held_out_rows_, held_out_));
+                              summary_table(in_sample_, training_, held_out_rows_, held_out_, later_rows_, later_, flows()));
       replace_generated_block(options.readme_path, "nonlocal rheology",
                               nonlocal_table(local_rows_, nonlocal_rows_, shipped_.steady, steady_training_,
-                                             leave_one_out_dem_, nonlocal_loo_, creeping_rows_));
+                                             leave_one_out_dem_, nonlocal_loo_, creeping_rows_, flows()));
       if (!leave_one_out_closure_.empty())
         replace_generated_block(options.readme_path, "scene-alone prediction",
-                                scene_alone_table(leave_one_out_dem_, leave_one_out_closure_, shipped_.steady));
+                                scene_alone_table(leave_one_out_dem_, leave_one_out_closure_, shipped_.steady, flows()));
       replace_generated_block(options.readme_path, "paper claims", pipeline::paper_claims_table(claims_));
       std::printf("summary table: %s\n", options.readme_path.c_str());
     }
   }
 
  private:
+  // Every steady shipped profile, the later states of the flows last (so that a flow's latest
+  // state is the last of its profiles).
+  std::vector<const io::Profiles*> flows() const {
+    std::vector<const io::Profiles*> all = shipped_.steady;
+    for (const io::Profiles* p : later_)
+      if (p->steady_state == io::SteadyState::reached) all.push_back(p);
+    return all;
+  }
   // With the nonlocal amplitude for the fit the predictions use (the continuum measure).
   pipeline::ProfilesFit fit(fitting::FrictionMeasure measure, bool nonlocal_amplitude) const {
     pipeline::RheologyFitSettings settings = settings_;
@@ -422,13 +457,13 @@ class Demo {
 
   const fitting::RheologyFile paper_;
   const pipeline::ShippedData shipped_;
-  const std::vector<const io::Profiles*> training_, held_out_;
+  const std::vector<const io::Profiles*> training_, held_out_, later_;
   const pipeline::RheologyFitSettings settings_;
   std::vector<NamedValidation> leave_one_out_dem_, leave_one_out_closure_, local_rows_, nonlocal_rows_, nonlocal_loo_;
   std::vector<std::size_t> creeping_rows_;  // of shipped_.steady, the scenes with a creeping bed
   std::size_t steady_training_ = 0;  // of local_rows_, the fit's own scenes
   pipeline::ProfilesFit invariant_, continuum_;
-  std::vector<NamedValidation> in_sample_, held_out_rows_;
+  std::vector<NamedValidation> in_sample_, held_out_rows_, later_rows_;
   std::vector<pipeline::PaperClaim> claims_;
   DemoReport report_;
 };

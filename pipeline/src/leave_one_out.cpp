@@ -4,6 +4,13 @@
 
 namespace granflow::pipeline {
 
+std::vector<std::size_t> fit_without(const std::vector<const io::Profiles*>& profiles, std::size_t left_out) {
+  std::vector<std::size_t> others;
+  for (std::size_t r = 0; r < profiles.size(); ++r)
+    if (!io::same_flow(profiles[r]->scene, profiles[left_out]->scene)) others.push_back(r);
+  return others;
+}
+
 std::vector<NamedValidation> leave_one_out(const std::vector<const io::Profiles*>& profiles,
                                            const std::vector<std::string>& sources,
                                            fitting::FrictionMeasure measure, const RheologyFitSettings& settings,
@@ -16,8 +23,8 @@ std::vector<NamedValidation> leave_one_out(const std::vector<const io::Profiles*
   for (const std::size_t left_out : rows_for) {
     std::vector<const io::Profiles*> others;
     std::vector<std::string> other_sources;
-    for (std::size_t r = 0; r < profiles.size(); ++r)
-      if (r != left_out) others.push_back(profiles[r]), other_sources.push_back(sources[r]);
+    for (const std::size_t r : fit_without(profiles, left_out))
+      others.push_back(profiles[r]), other_sources.push_back(sources[r]);
     const ProfilesFit fit = fit_steady_profiles(others, other_sources, measure, settings);
     rows.push_back({std::filesystem::path(sources[left_out]).stem().string(),
                     validate_profiles_in_table(*profiles[left_out], fit.result.file, sources[left_out], options)});

@@ -1,5 +1,6 @@
 #include "granflow/pipeline/rheology_from_data.hpp"
 
+#include <cmath>
 #include <iterator>
 #include <limits>
 #include <set>
@@ -21,10 +22,27 @@ fitting::StateFit from_fallback(const char* name, const fitting::RheologyParamet
   return fit;
 }
 
+// When the measurement of a profiles file started (NaN if it does not say).
+double measurement_start(const io::Profiles& profiles) {
+  const auto it = profiles.measurement.find("measurement_start");
+  return it == profiles.measurement.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+}
+
 // A profiles file's q6 map is a steady order field when its run reached a steady state (files
-// not made by a DEM run say nothing and are taken as given).
+// not made by a DEM run say nothing and are taken as given). One flow has one steady order field:
+// of two profiles of the same flow (io::same_flow) measured at different times, the later one
+// (the earlier passed the steady-state test while its order was still growing).
 void keep_if_steady(TrainingData& data, const io::Profiles& profiles, const std::string& source) {
   if (profiles.steady_state == io::SteadyState::not_reached || !profiles.mean.count("q6")) return;
+  const double start = measurement_start(profiles);
+  for (std::size_t k = 0; k < data.steady_profiles.size(); ++k) {
+    const io::Profiles& kept = data.steady_profiles[k];
+    const double kept_start = measurement_start(kept);
+    if (!io::same_flow(kept.scene, profiles.scene)) continue;
+    if (!std::isfinite(start) || !std::isfinite(kept_start) || start == kept_start) continue;  // which is later?
+    if (start > kept_start) data.steady_profiles[k] = profiles, data.steady_sources[k] = source;
+    return;
+  }
   data.steady_profiles.push_back(profiles);
   data.steady_sources.push_back(source);
 }

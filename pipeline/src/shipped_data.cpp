@@ -33,6 +33,7 @@ ShippedData read_shipped_data(const fs::path& data_folder) {
   data.training = read_profiles_in(data_folder / "profiles");
   if (data.training.profiles.empty()) throw Error("demo: no profiles under " + (data_folder / "profiles").string());
   data.held_out = read_profiles_in(data_folder / "profiles/validation");
+  data.later = read_profiles_in(data_folder / "profiles/later");
   for (const ProfilesSet* set : {&data.training, &data.held_out})
     for (std::size_t r = 0; r < set->profiles.size(); ++r)
       if (set->profiles[r].steady_state == io::SteadyState::reached)

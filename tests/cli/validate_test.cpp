@@ -167,6 +167,9 @@ TEST(Demo, RunsThePipelineAndWritesTheFigures) {
   const std::string& output = r.output;
   EXPECT_THAT(output, HasSubstr("the paper's Table I"));
   EXPECT_THAT(output, HasSubstr("vx L2"));
+  // the later steady state of a shipped flow, validated in its own table (held out in time)
+  EXPECT_THAT(output, HasSubstr("validation on later steady states of the shipped flows"));
+  EXPECT_THAT(output, HasSubstr("paper_b28_n4500_l10_mupw0.15_sets21-25"));
   for (const char* name : {"centreline_profiles.png", "rheology_mu_phi_I.png", "rheology_parity.png",
                            "rheology_mu_phi_I_continuum.png", "rheology_parity_continuum.png"})
     EXPECT_TRUE(std::filesystem::exists(dir.file("granflow-demo/") + name)) << name;

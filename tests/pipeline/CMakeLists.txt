@@ -4,3 +4,4 @@ granflow_test(prediction_band_test SOURCES prediction_band_test.cpp LIBS granflo
 granflow_test(nonlocal_amplitude_fit_test SOURCES nonlocal_amplitude_fit_test.cpp LIBS granflow_pipeline)
 granflow_test(paper_claims_test SOURCES paper_claims_test.cpp LIBS granflow_pipeline)
 granflow_test(slow_fixed_points_test SOURCES slow_fixed_points_test.cpp LIBS granflow_pipeline)
+granflow_test(same_flow_profiles_test SOURCES same_flow_profiles_test.cpp LIBS granflow_pipeline)

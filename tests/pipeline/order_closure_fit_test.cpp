@@ -80,8 +80,9 @@ TEST(OrderClosureFit, RecoversTheParametersOfItsOwnMaps) {
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(got[i], truth[i], tolerance[i]) << "noise " << noise << ", parameter " << i;
     EXPECT_NEAR(fit.summary.rms, noise, 0.1 * noise + 1e-7);
     EXPECT_EQ(fit.summary.scenes.size(), 5u);
-    if (noise > 0)
+    if (noise > 0) {
       for (int i = 0; i < 4; ++i) EXPECT_GT(fit.summary.standard_error[i], 0.0) << "parameter " << i;
+    }
   }
 }
 

@@ -50,7 +50,7 @@ void expect_settled(const std::string& profile, const fitting::RheologyFile& fil
 }
 
 TEST(SlowFixedPoints, TheHeightOfAnOrderedBedSettles) {
-  expect_settled("runs/paper_b28_n4500_l10_mupw0.15_sets21-25.h5",
+  expect_settled("profiles/later/paper_b28_n4500_l10_mupw0.15_sets21-25.h5",
                  fit_of({0.08321, 0.32565, 0.71482, 0.36764, 0.57696, 0.23452, 1.59196},
                         {0.96392, 0.11759, 0.44899, 0.11315, 0.62701, 0.42056, 3.3271}));
 }

@@ -12,8 +12,14 @@
 
 namespace granflow::pipeline {
 
+// The profiles a left-out profile's fit may use: every one not of its flow (io::same_flow:
+// another measurement of the same run), as indices in order, so that no state of the left-out
+// scene is in its fit.
+std::vector<std::size_t> fit_without(const std::vector<const io::Profiles*>& profiles, std::size_t left_out);
+
 // One row per profile, named by its file stem; sources[i] names profiles[i]. With left_out given,
-// rows only for those profiles (indices into profiles), each still fitted to all the others.
+// rows only for those profiles (indices into profiles). Each is fitted to fit_without's profiles.
+
 std::vector<NamedValidation> leave_one_out(const std::vector<const io::Profiles*>& profiles,
                                            const std::vector<std::string>& sources,
                                            fitting::FrictionMeasure measure, const RheologyFitSettings& settings,

@@ -43,7 +43,8 @@ struct PaperClaim {
   std::string rule;      // when it counts as reproduced
 };
 
-// The claims on the series (steady profiles; those not at N = 4500, β = 28° are left out), with the
+// The claims on the series (steady profiles; those not at N = 4500, β = 28° are left out; of several
+// at one μpw the last one given, so a caller lists a flow's states in time order), with the
 // invariant-measure fit and its model check over the fit's flowing bins (in sample) and over the
 // held-out scenes' flowing bins. Throws bad_input if the series lacks either end case
 // (μpw = 1e-4 and 0.15).

@@ -35,7 +35,9 @@
 namespace granflow::pipeline {
 
 // Step 1: the bins to fit and, in the continuum measure, the wall bins beside them; the steady
-// profiles (a transient's q6 map is not a steady order field) for the order closure.
+// profiles for the order closure and the nonlocal amplitude: a transient's q6 map is not a steady
+// order field, and of several profiles of one flow only the latest is (the bins of all of them
+// are fitted: each is a state of the flow).
 struct TrainingData {
   fitting::FrictionMeasure measure = fitting::FrictionMeasure::invariant;
   fitting::FitData bins;

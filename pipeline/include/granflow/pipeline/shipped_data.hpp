@@ -1,6 +1,8 @@
 #pragma once
 // The shipped data set of a data folder: the training profiles `profiles/*.h5` (the rheology is
-// fitted to their steady ones) and the held-out profiles `profiles/validation/*.h5` (in no fit).
+// fitted to their steady ones), the held-out profiles `profiles/validation/*.h5` (in no fit), and
+// `profiles/later/*.h5`, later steady states of those flows (in no fit, and not scenes of their
+// own: a flow is one scene in leave-one-scene-out).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -25,8 +27,8 @@ struct ShippedData {
   ShippedData(const ShippedData&) = delete;
   ShippedData& operator=(const ShippedData&) = delete;
 
-  ProfilesSet training, held_out;
-  // The steady profiles of both sets, training first: what leave-one-out runs over.
+  ProfilesSet training, held_out, later;
+  // The steady profiles of the training and held-out sets, training first: what leave-one-out runs over.
   std::vector<const io::Profiles*> steady;
   std::vector<std::string> steady_paths;
 };
