@@ -35,6 +35,7 @@
 #include "granflow/io/error.hpp"
 #include "granflow/io/output_path.hpp"
 #include "granflow/io/provenance.hpp"
+#include "granflow/io/scene_comparison.hpp"
 #include "granflow/pipeline/leave_one_out.hpp"
 #include "granflow/pipeline/nonlocal_amplitude_fit.hpp"
 #include "granflow/pipeline/paper_claims.hpp"

@@ -456,18 +456,6 @@ std::vector<std::pair<std::string, SceneValue>> scene_values(const Scene& scene)
   return collector.values;
 }
 
-bool same_flow(const Scene& a, const Scene& b) {
-  auto flow_keys = [](const Scene& scene) {
-    std::vector<std::pair<std::string, SceneValue>> keys;
-    for (auto& [dotted, value] : scene_values(scene))
-      if (dotted.rfind("channel.", 0) == 0 || dotted.rfind("particles.", 0) == 0 || dotted == "run.dt" ||
-          dotted == "run.seed")
-        keys.emplace_back(dotted, value);
-    return keys;
-  };
-  return flow_keys(a) == flow_keys(b);
-}
-
 std::string scene_to_toml(const Scene& scene) {
   std::ostringstream out;
   std::string table;

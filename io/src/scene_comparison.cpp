@@ -55,4 +55,17 @@ std::vector<std::string> prediction_differences(const Scene& a, const Scene& b) 
   return differences;
 }
 
+bool changes_the_flow(const std::string& key) {
+  return key.starts_with("channel.") || key.starts_with("particles.") || key == "run.dt";
+}
+
+bool same_flow(const Scene& a, const Scene& b) {
+  auto flow_values = [](const Scene& scene) {
+    std::vector<std::pair<std::string, SceneValue>> values = scene_values(scene);
+    std::erase_if(values, [](const auto& entry) { return !changes_the_flow(entry.first); });
+    return values;
+  };
+  return flow_values(a) == flow_values(b);
+}
+
 }  // namespace granflow::io

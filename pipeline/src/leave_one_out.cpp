@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "granflow/io/scene_comparison.hpp"
+
 namespace granflow::pipeline {
 
 std::vector<std::size_t> fit_without(const std::vector<const io::Profiles*>& profiles, std::size_t left_out) {

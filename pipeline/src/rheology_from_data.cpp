@@ -7,6 +7,7 @@
 
 #include "granflow/fitting/profile_data.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/io/scene_comparison.hpp"
 
 namespace granflow::pipeline {
 namespace {
@@ -31,7 +32,7 @@ double measurement_start(const io::Profiles& profiles) {
 // A profiles file's q6 map is a steady order field when its run reached a steady state (files
 // not made by a DEM run say nothing and are taken as given). One flow has one steady order field:
 // of two profiles of the same flow (io::same_flow) measured at different times, the later one
-// (the earlier passed the steady-state test while its order was still growing).
+// (an earlier one can pass the steady-state test while its order is still growing).
 void keep_if_steady(TrainingData& data, const io::Profiles& profiles, const std::string& source) {
   if (profiles.steady_state == io::SteadyState::not_reached || !profiles.mean.count("q6")) return;
   const double start = measurement_start(profiles);

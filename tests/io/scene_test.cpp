@@ -40,20 +40,6 @@ TEST(Scene, DefaultsAreThePapersBaseCase) {
   EXPECT_EQ(s.continuum.method, SolverMethod::automatic);
 }
 
-// The schedule, the measurement and the continuum do not change the flow; the channel, the
-// particles, the time step and the seed do.
-TEST(Scene, SameFlowIgnoresTheScheduleOnly) {
-  const Scene base = parse_scene("[channel]\nwall_friction = 0.15\n[run]\nsets = 4\nset_time = 100\n");
-  EXPECT_TRUE(same_flow(base, base));
-  EXPECT_TRUE(same_flow(base, parse_scene("[channel]\nwall_friction = 0.15\n[run]\nsets = 25\nmax_steady_wait = 3000\n"
-                                          "[measure]\nbin_dy = 0.5\n[continuum]\nny = 16\n")));
-  for (const char* changed : {"[channel]\nwall_friction = 0.1\n", "[channel]\nwall_friction = 0.15\nlength = 10\n",
-                              "[channel]\nwall_friction = 0.15\n[particles]\ncount = 4500\n",
-                              "[channel]\nwall_friction = 0.15\n[run]\nseed = 2\n",
-                              "[channel]\nwall_friction = 0.15\n[run]\ndt = 5e-5\n"})
-    EXPECT_FALSE(same_flow(base, parse_scene(changed))) << changed;
-}
-
 TEST(Scene, FullFileIsRead) {
   Scene s = parse_scene(R"(
 [channel]

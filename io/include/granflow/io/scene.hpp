@@ -120,12 +120,6 @@ std::vector<std::pair<std::string, SceneValue>> scene_values(const Scene& scene)
 // A TOML document that parses back to the same scene.
 std::string scene_to_toml(const Scene& scene);
 
-// Whether two scenes make the same DEM flow: every [channel] and [particles] key, run.dt and
-// run.seed equal. They may differ in the schedule (sets, set_time, waits, sample interval), the
-// measurement and the continuum settings: two profiles of one run measured at different times
-// (a quasi-steady state and the later steady one) have the same flow.
-bool same_flow(const Scene& a, const Scene& b);
-
 // Derived quantities shared by all modules.
 constexpr double kParticleDensity = 6.0 / 3.14159265358979323846;  // ρp: m = 1 for d = 1
 double inclination_rad(const ChannelSpec& channel);
