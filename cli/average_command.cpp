@@ -43,7 +43,7 @@ void run_average(const AverageOptions& options, const Invocation& invocation) {
   io::write_profiles(options.output_path, p);
   std::printf("granflow average: wrote %s: sets %zu-%zu of %s (%zu x %zu bins), flow rate over the sets %+.1f%%\n",
               options.output_path.c_str(), range.first, range.last, options.checkpoint_path.c_str(), p.ny(), p.nz(),
-              p.measurement.count("set_flow_rate_change") ? 100.0 * p.measurement.at("set_flow_rate_change") : 0.0);
+              100.0 * p.measured("set_flow_rate_change", 0.0));
 }
 
 }  // namespace

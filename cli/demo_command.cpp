@@ -101,12 +101,8 @@ std::string scene_cell(const io::Profiles& profile, const std::vector<const io::
   const auto twins = std::count_if(shipped.begin(), shipped.end(),
                                    [&](const io::Profiles* p) { return io::same_flow(p->scene, scene); });
   if (twins > 1) {
-    const auto at = [&](const char* key, double otherwise) {
-      const auto it = profile.measurement.find(key);
-      return it == profile.measurement.end() ? otherwise : it->second;
-    };
-    std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), ", sets %g–%g", at("first_set", 1.0),
-                  at("last_set", static_cast<double>(scene.run.sets)));
+    std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), ", sets %g–%g", profile.measured("first_set", 1.0),
+                  profile.measured("last_set", static_cast<double>(scene.run.sets)));
   }
   return text;
 }
@@ -242,6 +238,7 @@ class Demo {
         training_(shipped_.training.pointers()),
         held_out_(shipped_.held_out.pointers()),
         later_(shipped_.later.pointers()),
+        flows_(latest_last(shipped_.steady, later_)),
         settings_(pipeline::shipped_fit_settings(paper_)) {}
 
   // 1. What the shipped training data are.
@@ -367,7 +364,7 @@ class Demo {
     const fitting::ModelCheck in_sample = fitting::check_model(rheology, invariant_.selection.flowing, 0.1);
     const fitting::ModelCheck held_out =
         pipeline::model_check_of(held_out_, shipped_.held_out.paths, rheology, settings_.rules);
-    claims_ = pipeline::paper_claims(flows(), invariant_.result.file, in_sample, held_out);
+    claims_ = pipeline::paper_claims(flows_, invariant_.result.file, in_sample, held_out);
     report_.section("the reference paper's claims one by one, on the latest steady shipped DEM profile of each flow at N = 4500, "
                     "beta = 28 deg",
                     [&](std::FILE* f) { std::fputs(pipeline::paper_claims_table(claims_).c_str(), f); });
@@ -425,13 +422,13 @@ class Demo {
     }
     if (!options.readme_path.empty()) {
       replace_generated_block(options.readme_path, "validation summary",
-                              summary_table(in_sample_, training_, held_out_rows_, held_out_, later_rows_, later_, flows()));
+                              summary_table(in_sample_, training_, held_out_rows_, held_out_, later_rows_, later_, flows_));
       replace_generated_block(options.readme_path, "nonlocal rheology",
                               nonlocal_table(local_rows_, nonlocal_rows_, shipped_.steady, steady_training_,
-                                             leave_one_out_dem_, nonlocal_loo_, creeping_rows_, flows()));
+                                             leave_one_out_dem_, nonlocal_loo_, creeping_rows_, flows_));
       if (!leave_one_out_closure_.empty())
         replace_generated_block(options.readme_path, "scene-alone prediction",
-                                scene_alone_table(leave_one_out_dem_, leave_one_out_closure_, shipped_.steady, flows()));
+                                scene_alone_table(leave_one_out_dem_, leave_one_out_closure_, shipped_.steady, flows_));
       replace_generated_block(options.readme_path, "paper claims", pipeline::paper_claims_table(claims_));
       std::printf("summary table: %s\n", options.readme_path.c_str());
     }
@@ -440,9 +437,10 @@ class Demo {
  private:
   // Every steady shipped profile, the later states of the flows last (so that a flow's latest
   // state is the last of its profiles).
-  std::vector<const io::Profiles*> flows() const {
-    std::vector<const io::Profiles*> all = shipped_.steady;
-    for (const io::Profiles* p : later_)
+  static std::vector<const io::Profiles*> latest_last(const std::vector<const io::Profiles*>& steady,
+                                                      const std::vector<const io::Profiles*>& later) {
+    std::vector<const io::Profiles*> all = steady;
+    for (const io::Profiles* p : later)
       if (p->steady_state == io::SteadyState::reached) all.push_back(p);
     return all;
   }
@@ -459,6 +457,7 @@ class Demo {
   const fitting::RheologyFile paper_;
   const pipeline::ShippedData shipped_;
   const std::vector<const io::Profiles*> training_, held_out_, later_;
+  const std::vector<const io::Profiles*> flows_;  // every steady flow, each flow's latest state last
   const pipeline::RheologyFitSettings settings_;
   std::vector<NamedValidation> leave_one_out_dem_, leave_one_out_closure_, local_rows_, nonlocal_rows_, nonlocal_loo_;
   std::vector<std::size_t> creeping_rows_;  // of shipped_.steady, the scenes with a creeping bed

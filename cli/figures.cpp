@@ -43,16 +43,15 @@ std::string run_label(const io::Profiles& p) { return run_label(p.scene); }
 HistoryRun history_run(const io::Profiles& p) {
   HistoryRun h;
   h.label = run_label(p);
-  auto measured = [&](const char* key) { return p.measurement.count(key) ? p.measurement.at(key) : NAN; };
-  const double tilt = measured("tilt_time");
+  const double tilt = p.measured("tilt_time", NAN);
   if (!p.history.count("time") || !std::isfinite(tilt)) return h;
   h.time = to_vector(p.history.at("time"));
   h.kinetic_energy = to_vector(p.history.at("kinetic_energy"));
   h.flow_velocity = to_vector(p.history.at("flow_velocity"));
   for (double& t : h.time) t -= tilt;
-  const double steady = measured("steady_state_time");  // after the tilt; −1: not reached
+  const double steady = p.measured("steady_state_time", NAN);  // after the tilt; −1: not reached
   h.steady_time = steady >= 0.0 ? steady : NAN;
-  h.measured_from = measured("measurement_start") - tilt;
+  h.measured_from = p.measured("measurement_start", NAN) - tilt;
   h.measured_to = h.measured_from + double(p.scene.run.sets) * p.scene.run.set_time;
   return h;
 }

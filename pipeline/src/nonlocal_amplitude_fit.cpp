@@ -104,7 +104,7 @@ std::vector<CreepingBin> creeping_bins(const io::Profiles& profiles) {
   const io::SectionMap& vd = profiles.field("vx");
   const io::SectionMap& phi = profiles.field("phi");
   const io::SectionMap* sd = profiles.std.count("vx") ? &profiles.std.at("vx") : nullptr;
-  const double sets = profiles.measurement.count("sets") ? profiles.measurement.at("sets") : 1.0;
+  const double sets = profiles.measured("sets", 1.0);
   std::vector<CreepingBin> bins;
   const double bed_top = continuum::dem_fixed_bed(profiles);
   const double d = profiles.scene.particles.diameter;

@@ -25,8 +25,7 @@ fitting::StateFit from_fallback(const char* name, const fitting::RheologyParamet
 
 // When the measurement of a profiles file started (NaN if it does not say).
 double measurement_start(const io::Profiles& profiles) {
-  const auto it = profiles.measurement.find("measurement_start");
-  return it == profiles.measurement.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+  return profiles.measured("measurement_start", std::numeric_limits<double>::quiet_NaN());
 }
 
 // A profiles file's q6 map is a steady order field when its run reached a steady state (files

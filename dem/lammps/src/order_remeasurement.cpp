@@ -1,6 +1,7 @@
 #include "granflow/dem/order_remeasurement.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "granflow/dem/checkpoint.hpp"
@@ -16,11 +17,11 @@ namespace granflow::dem {
 namespace {
 
 double measurement_value(const io::Profiles& profiles, const std::string& name) {
-  const auto it = profiles.measurement.find(name);
-  if (it == profiles.measurement.end() || !std::isfinite(it->second))
+  const double value = profiles.measured(name, std::numeric_limits<double>::quiet_NaN());
+  if (!std::isfinite(value))
     throw Error(profiles.scene.source + ": the profiles have no /measurement " + name +
                 " (not the output of a granflow dem run?)");
-  return it->second;
+  return value;
 }
 
 // The profile's measurement window: sets of set_time from measurement_start.

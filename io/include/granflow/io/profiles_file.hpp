@@ -48,6 +48,11 @@ struct Profiles {
   std::size_t nz() const { return static_cast<std::size_t>(z.size()); }
   // The mean of a field; throws naming the file and the field if it is absent.
   const SectionMap& field(const std::string& name) const;
+  // A /measurement value, or `otherwise` where the file does not record it.
+  double measured(const std::string& key, double otherwise) const {
+    const auto it = measurement.find(key);
+    return it == measurement.end() ? otherwise : it->second;
+  }
 };
 
 void write_profiles(const std::string& path, const Profiles& profiles);  // atomic
