@@ -113,7 +113,6 @@ class Simulation {
   template <bool kFriction, bool kWallFriction>
   void forces(int t, double* __restrict fx, double* __restrict fy, double* __restrict fz, double* __restrict tx,
               double* __restrict ty, double* __restrict tz);
-  void reduce_and_kick(int t, std::size_t begin, std::size_t end);
 
   Model model_;
   ParticleState state_;
