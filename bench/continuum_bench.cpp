@@ -139,12 +139,15 @@ void order_field_table() {
   std::printf("%5s %5s %12s %10s %10s\n", "ny", "nz", "error", "wall [ms]", "cpu [ms]");
   for (auto [ny, nz] : {std::pair{16, 8}, std::pair{32, 16}, std::pair{64, 32}, std::pair{128, 64}, std::pair{256, 128}}) {
     const continuum::CrossSectionGrid grid = continuum::make_grid(ny, nz, H, -0.5 * W, 0.5 * W, 0.0);
-    continuum::WallInfluence w;
-    Timing t = best_time([&] { w = continuum::wall_influence(grid, length); });
+    fitting::OrderClosure unit;  // q_d = 0, q_w = 1: q6 is the wall influence u
+    unit.q_wall = 1.0;
+    unit.length_0 = length;
+    io::SectionMap u;
+    Timing t = best_time([&] { u = continuum::order_field(grid, unit, 0.0, {}); });
     double err = 0.0;
     const int j = ny / 2;
     for (int k = 0; k < nz; ++k)
-      err = std::max(err, std::abs(w.u[grid.index(j, k)] - std::cosh(grid.z[k] / length) / std::cosh(0.5 * W / length)));
+      err = std::max(err, std::abs(u(j, k) - std::cosh(grid.z[k] / length) / std::cosh(0.5 * W / length)));
     std::printf("%5d %5d %12.3e %10.3f %10.3f\n", ny, nz, err, 1e3 * t.wall, 1e3 * t.cpu);
   }
 }

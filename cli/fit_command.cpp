@@ -41,6 +41,7 @@ struct FitCommandOptions {
   double check_tolerance = 0.1;
   int worst = 5;
   bool no_nonlocal = false;  // skip the nonlocal amplitude
+  std::string order_closure = "stress_ratio";
   std::string nonlocal_form = "steady", fluidity_base = "zero_flux";
 };
 
@@ -125,11 +126,12 @@ void print_check(const ModelCheck& c) {
 void print_order_closure(const pipeline::OrderClosureFit& fit) {
   const auto& c = fit.closure;
   const auto& se = fit.summary.standard_error;
-  std::printf("\norder closure (wall nucleation, screened into the bulk) from %zu q6 maps, %ld bins:\n",
+  std::printf("\norder closure (%s: wall nucleation screened into the bulk%s) from %zu q6 maps, %ld bins:\n",
+              order_closure_form_name(c.form),
+              c.form == OrderClosureForm::stress_ratio ? ", ordering where the stress ratio is low" : "",
               fit.scene_rms.size(), fit.summary.n_points);
-  const double values[] = {c.q_disordered, c.q_wall, c.length_0, c.length_per_wall_friction};
-  for (std::size_t i = 0; i < kOrderClosureParameters.size(); ++i)
-    std::printf("  %-26s %9.4g ± %s\n", kOrderClosureParameters[i], values[i],
+  for (std::size_t i = 0; i < c.parameter_count(); ++i)
+    std::printf("  %-26s %9.4g ± %s\n", kOrderClosureParameters[i], c.*kOrderClosureMembers[i],
                 std::isfinite(se[i]) ? std::to_string(se[i]).c_str() : "n/a (at a bound, or no more scenes than free parameters)");
   std::printf("  q6 RMS (in-sample)         %.3f overall;", fit.summary.rms);
   for (std::size_t s = 0; s < fit.scene_rms.size(); ++s)
@@ -201,6 +203,7 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   print_selection(selection, settings.rules, options.inputs.size());
   if (!options.fallback.empty()) settings.fallback = read_rheology_file(options.fallback);
   settings.fit_nonlocal_amplitude = !options.no_nonlocal;
+  settings.order_closure_form = parse_order_closure_form(options.order_closure);
   settings.progress = amplitude_progress();
   const pipeline::RheologyFitResult fit = pipeline::fit_rheology_file(selection, data, settings);
   if (settings.progress && fit.nonlocal_amplitude) std::fprintf(stderr, "\n");
@@ -275,6 +278,10 @@ void add_fit_command(CLI::App& app, const Invocation& invocation) {
                   "The fluidity equation A is fitted with: steady or dynamic (its steady states)")
       ->capture_default_str();
   fit->add_option("--fluidity-base", o->fluidity_base, "The fluidity at the base A is fitted with: zero_flux or no_fluidity")
+      ->capture_default_str();
+  fit->add_option("--order-closure", o->order_closure,
+                  "The order closure's form: stress_ratio (the bulk orders where the flow's stress ratio is low) or "
+                  "wall_nucleation (order from the sidewalls only)")
       ->capture_default_str();
   fit->callback([o, invocation] { run_fit(*o, invocation); });
 }

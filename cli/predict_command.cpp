@@ -66,9 +66,15 @@ void print_summary(const continuum::Prediction& p, const io::Scene& scene, const
     std::printf("rheology                 nonlocal fluidity, A = %.3g (%d %s iterations)\n", p.nonlocal_amplitude,
                 p.nonlocal_iterations,
                 scene.continuum.nonlocal_solver == io::NonlocalSolver::newton ? "coupled Newton" : "fixed-point");
-  if (q6.kind == continuum::Q6Kind::closure)
-    std::printf("order closure            q_d %.3g, q_w %.3g, screening length %.3g d at mu_pw = %.3g\n",
-                q6.closure.q_disordered, q6.closure.q_wall, q6.closure.length(q6.wall_friction), q6.wall_friction);
+  if (q6.kind == continuum::Q6Kind::closure) {
+    const fitting::OrderClosure& c = q6.closure;
+    std::printf("order closure            %s: q_d %.3g, q_w %.3g, screening length %.3g d at mu_pw = %.3g\n",
+                fitting::order_closure_form_name(c.form), c.q_disordered, c.q_wall, c.length(q6.wall_friction),
+                q6.wall_friction);
+    if (c.form == fitting::OrderClosureForm::stress_ratio)
+      std::printf("order and flow           q_o %.3g below the stress ratio %.3g (width %.3g); %d flow solves\n",
+                  c.q_ordered, c.stress_ratio_threshold, c.stress_ratio_width, p.order_passes);
+  }
   std::printf("wall friction mu_w       %.4g (%s)\n", scene.channel.wall_friction, io::name_of(scene.continuum.wall_condition));
   std::printf("height H                 %.6g\n", p.height);
   std::printf("flow rate (int phi vx)   %.6g\n", p.flow_rate);

@@ -7,6 +7,7 @@ add_library(granflow_fitting
   src/initial_guess.cpp
   src/model_check.cpp
   src/normal_equations_residuals.cpp
+  src/order_closure.cpp
   src/parameter_covariance.cpp
   src/pooled_variance.cpp
   src/profile_data.cpp

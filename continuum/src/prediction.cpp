@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "granflow/continuum/continuation.hpp"
@@ -606,17 +607,75 @@ const char* name_of(Reduction reduction) {
   return "unknown";
 }
 
-Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
-                   const PredictionOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// The steady state for one q6 source, local or nonlocal as the scene asks.
+Prediction predict_for_order(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
+                             const PredictionOptions& options) {
   LocalSteadyState local = solve_local(scene, rheology, q6, options);
   Prediction& result = local.result;
   if (scene.continuum.rheology == io::RheologyModel::nonlocal)
     relax_to_nonlocal(local.s, scene.continuum.nonlocal_amplitude.value_or(fitting::kGlassBeadAmplitude), local.copt,
                       result);
   finish(local.s, result);
-  record_run_time(seconds_since(start), result);
   return std::move(result);
+}
+
+bool orders_on_the_flow(const Q6Source& q6) {
+  return q6.kind == Q6Kind::closure && q6.closure.form == fitting::OrderClosureForm::stress_ratio;
+}
+
+// The largest |Δq6| between two fields of the same shape (cells matched by index: the grid
+// follows the height), +∞ if the shapes differ.
+double largest_order_change(const io::Field& a, const io::Field& b) {
+  const io::SectionMap &qa = a.maps.at("q6"), &qb = b.maps.at("q6");
+  if (qa.rows() != qb.rows() || qa.cols() != qb.cols()) return std::numeric_limits<double>::infinity();
+  return (qa - qb).cwiseAbs().maxCoeff();
+}
+
+// The order field of the stress_ratio closure and the flow, solved in turn (docs/numerics.md
+// "The order field"): from μ_c = tan β (the stress ratio of a channel whose walls carry no
+// shear), each pass solves the flow for the order field of the previous pass's stress ratio,
+// until the field is still — max |Δq6| ≤ kOrderTolerance over the cells and the flow rate within
+// kOrderFlowRateTolerance relative — or kMaxOrderPasses pass without it (an Error).
+constexpr int kMaxOrderPasses = 30;
+constexpr double kOrderTolerance = 1e-3, kOrderFlowRateTolerance = 1e-4;
+
+Prediction predict_with_order_on_the_flow(const io::Scene& scene, const fitting::Rheology& rheology, Q6Source q6,
+                                          const PredictionOptions& options) {
+  const double tan_beta = std::tan(io::inclination_rad(scene.channel));
+  q6.stress_ratio = StressRatioMap{tan_beta, {}, {}, {}};
+  Prediction previous = predict_for_order(scene, rheology, q6, options);
+  previous.order_passes = 1;
+  double change = std::numeric_limits<double>::infinity(), rate_change = change;
+  for (int pass = 2; pass <= kMaxOrderPasses; ++pass) {
+    io::SectionMap mu_c = previous.field.maps.at("mu");
+    for (Eigen::Index c = 0; c < mu_c.size(); ++c)
+      if (!std::isfinite(mu_c.data()[c])) mu_c.data()[c] = tan_beta;  // no stress there (P = 0)
+    q6.stress_ratio = StressRatioMap{tan_beta, previous.field.y, previous.field.z, mu_c};
+    Prediction next = predict_for_order(scene, rheology, q6, options);
+    change = largest_order_change(next.field, previous.field);
+    rate_change = std::abs(next.flow_rate - previous.flow_rate) / std::max(std::abs(next.flow_rate), 1e-300);
+    next.order_passes = pass;
+    previous = std::move(next);
+    if (change <= kOrderTolerance && rate_change <= kOrderFlowRateTolerance) return previous;
+  }
+  throw Error(scene.source + ": the order field of the closure and the flow did not settle in " +
+                  std::to_string(kMaxOrderPasses) + " passes (q6 still changed by " + number(change) +
+                  ", the flow rate by " + number(rate_change) + " relative)",
+              ErrorKind::no_solution);
+}
+
+}  // namespace
+
+Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
+                   const PredictionOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  Prediction result = orders_on_the_flow(q6) ? predict_with_order_on_the_flow(scene, rheology, q6, options)
+                                             : predict_for_order(scene, rheology, q6, options);
+  result.field.attributes["order_passes"] = result.order_passes;
+  record_run_time(seconds_since(start), result);
+  return result;
 }
 
 // The inputs are owned here so that the local state's references stay valid.

@@ -71,7 +71,15 @@ Q6Source q6_from_closure(const fitting::OrderClosure& closure, double mu_pw, con
 }
 
 io::SectionMap q6_on_grid(const Q6Source& q6, const CrossSectionGrid& grid) {
-  if (q6.kind == Q6Kind::closure) return order_field(grid, q6.closure, q6.wall_friction);
+  if (q6.kind == Q6Kind::closure) {
+    const StressRatioMap& m = q6.stress_ratio;
+    Eigen::VectorXd mu_c = Eigen::VectorXd::Constant(grid.cells(), m.uniform);
+    if (m.y.size())
+      for (int j = 0; j < grid.ny(); ++j)
+        for (int k = 0; k < grid.nz(); ++k)
+          mu_c[grid.index(j, k)] = bilinear_interpolation(m.y, m.z, m.values, grid.y[j], grid.z[k]);
+    return order_field(grid, q6.closure, q6.wall_friction, mu_c);
+  }
   io::SectionMap out(grid.ny(), grid.nz());
   if (q6.kind == Q6Kind::uniform) {
     out.setConstant(q6.uniform);

@@ -134,24 +134,34 @@ json write_state(const RheologyParameters& p, const StateFitSummary& summary) {
   return s;
 }
 
-// "order_closure": its four parameters in their ranges (q6 values in [0, 1]; ℓ0 > 0 and ℓ1 ≥ 0,
-// so that ℓ > 0 at every μpw ≥ 0), and what the fit wrote.
+// "order_closure": its form and the form's parameters in their ranges (q6 values in [0, 1];
+// ℓ0 > 0 and ℓ1 ≥ 0, so that ℓ > 0 at every μpw ≥ 0; μ* and w positive), and what the fit wrote.
+// A file without a form is of the wall_nucleation form.
 void read_order_closure(const json& root, const Reader& r, RheologyFile& file) {
   const json& c = r.object(root, "order_closure", "order_closure");
   const std::string form = c.contains("form") ? r.string(c["form"], "order_closure.form") : "wall_nucleation";
-  if (form != "wall_nucleation")
-    r.fail("order_closure.form", "\"" + form + "\" is not supported (only \"wall_nucleation\")");
-  std::array<double, 4> v{};
-  for (std::size_t i = 0; i < v.size(); ++i) {
+  OrderClosure closure;
+  if (form == "stress_ratio") closure.form = OrderClosureForm::stress_ratio;
+  else if (form != "wall_nucleation")
+    r.fail("order_closure.form", "\"" + form + "\" is not supported (\"wall_nucleation\" or \"stress_ratio\")");
+  const std::size_t n = closure.parameter_count();
+  for (std::size_t i = 0; i < n; ++i) {
     const std::string key = std::string("order_closure.") + kOrderClosureParameters[i];
     if (!c.contains(kOrderClosureParameters[i])) r.fail(key, "is missing");
-    v[i] = r.number(c[kOrderClosureParameters[i]], key);
+    closure.*kOrderClosureMembers[i] = r.number(c[kOrderClosureParameters[i]], key);
   }
-  OrderClosure closure{v[0], v[1], v[2], v[3]};
-  if (!(closure.q_disordered >= 0.0 && closure.q_disordered <= 1.0)) r.fail("order_closure.q_disordered", "must be in [0, 1]");
-  if (!(closure.q_wall >= 0.0 && closure.q_wall <= 1.0)) r.fail("order_closure.q_wall", "must be in [0, 1]");
+  auto fraction = [&](double v, const char* key) {
+    if (!(v >= 0.0 && v <= 1.0)) r.fail(std::string("order_closure.") + key, "must be in [0, 1]");
+  };
+  fraction(closure.q_disordered, "q_disordered");
+  fraction(closure.q_wall, "q_wall");
   if (!(closure.length_0 > 0.0)) r.fail("order_closure.length_0", "must be positive");
   if (!(closure.length_per_wall_friction >= 0.0)) r.fail("order_closure.length_per_wall_friction", "must be non-negative");
+  if (closure.form == OrderClosureForm::stress_ratio) {
+    fraction(closure.q_ordered, "q_ordered");
+    if (!(closure.stress_ratio_threshold > 0.0)) r.fail("order_closure.stress_ratio_threshold", "must be positive");
+    if (!(closure.stress_ratio_width > 0.0)) r.fail("order_closure.stress_ratio_width", "must be positive");
+  }
   file.order_closure = closure;
 
   OrderClosureFitSummary& fit = file.order_closure_fit;
@@ -159,17 +169,18 @@ void read_order_closure(const json& root, const Reader& r, RheologyFile& file) {
   for (auto& row : fit.covariance) row.fill(std::nan(""));
   if (c.contains("stderr")) {
     const json& se = r.object(c, "stderr", "order_closure.stderr");
-    for (std::size_t i = 0; i < v.size(); ++i)
+    for (std::size_t i = 0; i < n; ++i)
       if (se.contains(kOrderClosureParameters[i]))
         fit.standard_error[i] = r.number_or_null(se[kOrderClosureParameters[i]],
                                                  std::string("order_closure.stderr.") + kOrderClosureParameters[i]);
   }
   if (c.contains("covariance")) {
     const json& m = c["covariance"];
-    if (!m.is_array() || m.size() != 4) r.fail("order_closure.covariance", "must be a 4 × 4 array");
-    for (std::size_t i = 0; i < 4; ++i) {
-      if (!m[i].is_array() || m[i].size() != 4) r.fail("order_closure.covariance", "must be a 4 × 4 array");
-      for (std::size_t j = 0; j < 4; ++j) fit.covariance[i][j] = r.number_or_null(m[i][j], "order_closure.covariance");
+    const std::string shape = "must be a " + std::to_string(n) + " × " + std::to_string(n) + " array";
+    if (!m.is_array() || m.size() != n) r.fail("order_closure.covariance", shape);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!m[i].is_array() || m[i].size() != n) r.fail("order_closure.covariance", shape);
+      for (std::size_t j = 0; j < n; ++j) fit.covariance[i][j] = r.number_or_null(m[i][j], "order_closure.covariance");
     }
   }
   if (c.contains("n_points")) fit.n_points = r.count(c["n_points"], "order_closure.n_points");
@@ -178,17 +189,16 @@ void read_order_closure(const json& root, const Reader& r, RheologyFile& file) {
 }
 
 json write_order_closure(const OrderClosure& closure, const OrderClosureFitSummary& fit) {
-  const std::array<double, 4> v = {closure.q_disordered, closure.q_wall, closure.length_0,
-                                   closure.length_per_wall_friction};
   auto number_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  const std::size_t n = closure.parameter_count();
   json c;
-  c["form"] = "wall_nucleation";
+  c["form"] = order_closure_form_name(closure.form);
   json se = json::object(), covariance = json::array();
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    c[kOrderClosureParameters[i]] = v[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    c[kOrderClosureParameters[i]] = closure.*kOrderClosureMembers[i];
     se[kOrderClosureParameters[i]] = number_or_null(fit.standard_error[i]);
     json row = json::array();
-    for (std::size_t j = 0; j < v.size(); ++j) row.push_back(number_or_null(fit.covariance[i][j]));
+    for (std::size_t j = 0; j < n; ++j) row.push_back(number_or_null(fit.covariance[i][j]));
     covariance.push_back(row);
   }
   c["stderr"] = se;

@@ -11,24 +11,27 @@
 
 #include "granflow/continuum/cross_section_grid.hpp"
 #include "granflow/continuum/order_field.hpp"
+#include "granflow/fitting/friction_measure.hpp"
 #include "granflow/fitting/profile_data.hpp"
 #include "granflow/io/error.hpp"
 
 namespace granflow::pipeline {
 namespace {
 
-constexpr int kParameters = 4;
-enum Parameter { q_disordered = 0, q_wall = 1, length_0 = 2, length_per_wall_friction = 3 };
+// The parameter block is always the seven of kOrderClosureParameters; a form with fewer holds the
+// rest constant (a SubsetManifold).
+constexpr int kParameters = int(fitting::kMaxOrderClosureParameters);
 
 // One profile's map on its bin grid: the cells, and the bins with a measured q6 among them.
 struct MapToFit {
   continuum::CrossSectionGrid grid;
   std::vector<int> cells;        // grid cells with a measured q6
   Eigen::VectorXd q6;            // the DEM's q6 there
+  Eigen::VectorXd stress_ratio;  // at every cell: the DEM's μ_c (continuum measure), tan β where it has none
   double wall_friction = 0.0;    // the scene's μpw
 };
 
-MapToFit map_to_fit(const io::Profiles& profiles, const std::string& source) {
+MapToFit map_to_fit(const io::Profiles& profiles, const std::string& source, fitting::OrderClosureForm form) {
   if (!profiles.mean.count("q6")) throw Error(source + ": no q6 map to fit the order closure to");
   const io::SectionMap& q6 = profiles.field("q6");
   const io::SectionMap& phi = profiles.field("phi");
@@ -61,33 +64,45 @@ MapToFit map_to_fit(const io::Profiles& profiles, const std::string& source) {
     for (int k = 0; k < g.nz(); ++k)
       if (std::isfinite(q6(j, k))) m.cells.push_back(g.index(j, k)), values.push_back(q6(j, k));
   m.q6 = Eigen::Map<Eigen::VectorXd>(values.data(), Eigen::Index(values.size()));
+  if (form == fitting::OrderClosureForm::stress_ratio) {
+    const io::SectionMap mu_c = fitting::continuum_measure(profiles, source).mu;
+    const double tan_beta = std::tan(io::inclination_rad(profiles.scene.channel));
+    m.stress_ratio.resize(g.cells());
+    for (int j = 0; j < g.ny(); ++j)
+      for (int k = 0; k < g.nz(); ++k)
+        m.stress_ratio[g.index(j, k)] = std::isfinite(mu_c(j, k)) ? mu_c(j, k) : tan_beta;
+  }
   return m;
+}
+
+fitting::OrderClosure closure_of(fitting::OrderClosureForm form, const double* theta) {
+  fitting::OrderClosure c;
+  c.form = form;
+  for (std::size_t i = 0; i < c.parameter_count(); ++i) c.*fitting::kOrderClosureMembers[i] = theta[i];
+  return c;
 }
 
 // r_b and ∂r_b/∂θ for one map (see the header).
 class MapResidual : public ceres::CostFunction {
  public:
-  explicit MapResidual(const MapToFit& map) : map_(map) {
+  MapResidual(const MapToFit& map, fitting::OrderClosureForm form) : map_(map), form_(form) {
     set_num_residuals(static_cast<int>(map.cells.size()));
     mutable_parameter_block_sizes()->push_back(kParameters);
   }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const double* p = parameters[0];
-    const double length = p[length_0] + p[length_per_wall_friction] * map_.wall_friction;
-    if (!(length > 0.0)) return false;
-    const continuum::WallInfluence w = continuum::wall_influence(map_.grid, length);
-    const double contrast = p[q_wall] - p[q_disordered];
+    const fitting::OrderClosure closure = closure_of(form_, parameters[0]);
+    if (!(closure.length(map_.wall_friction) > 0.0)) return false;
+    if (closure.form == fitting::OrderClosureForm::stress_ratio && !(closure.stress_ratio_width > 0.0)) return false;
+    const continuum::OrderFieldSolution q =
+        continuum::order_field_with_derivatives(map_.grid, closure, map_.wall_friction, map_.stress_ratio);
+    const std::size_t used = closure.parameter_count();
     for (std::size_t b = 0; b < map_.cells.size(); ++b) {
-      const double u = w.u[map_.cells[b]];
-      residuals[b] = p[q_disordered] + contrast * u - map_.q6[Eigen::Index(b)];
+      const int c = map_.cells[b];
+      residuals[b] = q.q6[c] - map_.q6[Eigen::Index(b)];
       if (jacobians && jacobians[0]) {
         double* row = jacobians[0] + kParameters * b;
-        const double d_length = contrast * w.du_dlength_squared[map_.cells[b]] * 2.0 * length;  // ∂r/∂ℓ
-        row[q_disordered] = 1.0 - u;
-        row[q_wall] = u;
-        row[length_0] = d_length;
-        row[length_per_wall_friction] = d_length * map_.wall_friction;
+        for (std::size_t i = 0; i < std::size_t(kParameters); ++i) row[i] = i < used ? q.derivative[i][c] : 0.0;
       }
     }
     return true;
@@ -95,51 +110,63 @@ class MapResidual : public ceres::CostFunction {
 
  private:
   const MapToFit& map_;
+  fitting::OrderClosureForm form_;
 };
 
 // r and J of one map at θ.
-void evaluate(const MapToFit& map, const double* theta, Eigen::VectorXd& r,
+void evaluate(const MapToFit& map, fitting::OrderClosureForm form, const double* theta, Eigen::VectorXd& r,
               Eigen::Matrix<double, Eigen::Dynamic, kParameters, Eigen::RowMajor>& J) {
-  MapResidual residual(map);
+  MapResidual residual(map, form);
   r.resize(Eigen::Index(map.cells.size()));
   J.resize(r.size(), kParameters);
   double* jacobians[] = {J.data()};
   const double* parameters[] = {theta};
   if (!residual.Evaluate(parameters, r.data(), jacobians))
-    throw Error("order closure fit: the screening length is not positive at the fitted parameters");
+    throw Error("order closure fit: the screening length or the stress-ratio width is not positive at the fitted "
+                "parameters");
 }
 
 }  // namespace
 
 OrderMapResiduals order_map_residuals(const io::Profiles& profiles, const std::string& source,
-                                      const std::array<double, 4>& theta) {
-  const MapToFit map = map_to_fit(profiles, source);
+                                      const fitting::OrderClosure& closure) {
+  const MapToFit map = map_to_fit(profiles, source, closure.form);
+  std::array<double, kParameters> theta{};
+  for (std::size_t i = 0; i < closure.parameter_count(); ++i) theta[i] = closure.*fitting::kOrderClosureMembers[i];
   Eigen::VectorXd r;
   Eigen::Matrix<double, Eigen::Dynamic, kParameters, Eigen::RowMajor> J;
-  evaluate(map, theta.data(), r, J);
-  return {r, J};
+  evaluate(map, closure.form, theta.data(), r, J);
+  return {r, J.leftCols(Eigen::Index(closure.parameter_count()))};
 }
 
 OrderClosureFit fit_order_closure(const std::vector<const io::Profiles*>& profiles,
-                                  const std::vector<std::string>& sources) {
+                                  const std::vector<std::string>& sources, fitting::OrderClosureForm form) {
   std::vector<MapToFit> maps;
   std::set<double> wall_frictions;
   for (std::size_t s = 0; s < profiles.size(); ++s) {
-    maps.push_back(map_to_fit(*profiles[s], sources[s]));
+    maps.push_back(map_to_fit(*profiles[s], sources[s], form));
     wall_frictions.insert(maps.back().wall_friction);
   }
   if (maps.size() < 2 || wall_frictions.size() < 2)
     throw Error("order closure fit: needs profiles at two or more wall frictions (ℓ1 = dℓ/dμpw), got " +
                 std::to_string(wall_frictions.size()));
 
-  // Start: ordered walls, a disordered bulk, ℓ of a diameter growing by one per 0.05 of μpw.
-  double theta[kParameters] = {0.05, 0.95, 1.0, 20.0};
+  // Start: ordered walls, a disordered bulk, ℓ of a diameter growing by one per 0.05 of μpw; with
+  // the stress_ratio form a partly ordered bulk below μ_c = 0.47 (the pooled bulk bins' threshold,
+  // docs/findings.md), over 0.03 in μ_c.
+  double theta[kParameters] = {0.05, 0.95, 1.0, 20.0, 0.6, 0.47, 0.03};
+  const int used = int(closure_of(form, theta).parameter_count());
   ceres::Problem problem;
-  for (const MapToFit& m : maps) problem.AddResidualBlock(new MapResidual(m), nullptr, theta);
-  const double lower[kParameters] = {0.0, 0.0, 0.05, 0.0};
-  const double upper[kParameters] = {1.0, 1.0, std::numeric_limits<double>::infinity(),
-                                     std::numeric_limits<double>::infinity()};
-  for (int i = 0; i < kParameters; ++i) {
+  for (const MapToFit& m : maps) problem.AddResidualBlock(new MapResidual(m, form), nullptr, theta);
+  if (used < kParameters) {
+    std::vector<int> held;
+    for (int i = used; i < kParameters; ++i) held.push_back(i);
+    problem.SetManifold(theta, new ceres::SubsetManifold(kParameters, held));
+  }
+  const double infinity = std::numeric_limits<double>::infinity();
+  const double lower[kParameters] = {0.0, 0.0, 0.05, 0.0, 0.0, 0.05, 0.002};
+  const double upper[kParameters] = {1.0, 1.0, infinity, infinity, 1.0, 2.0, 0.5};
+  for (int i = 0; i < used; ++i) {
     problem.SetParameterLowerBound(theta, i, lower[i]);
     if (std::isfinite(upper[i])) problem.SetParameterUpperBound(theta, i, upper[i]);
   }
@@ -156,12 +183,12 @@ OrderClosureFit fit_order_closure(const std::vector<const io::Profiles*>& profil
     throw Error("order closure fit did not converge: " + summary.message, ErrorKind::no_solution);
 
   OrderClosureFit fit;
-  fit.closure = {theta[q_disordered], theta[q_wall], theta[length_0], theta[length_per_wall_friction]};
+  fit.closure = closure_of(form, theta);
   auto& out = fit.summary;
 
   // Residuals, the bread B and the meat Σ g gᵀ, over the free parameters.
   std::vector<int> free;
-  for (int i = 0; i < kParameters; ++i) {
+  for (int i = 0; i < used; ++i) {
     const double span = std::isfinite(upper[i]) ? upper[i] - lower[i] : std::max(1.0, std::abs(theta[i]));
     const bool at_bound = std::abs(theta[i] - lower[i]) <= 1e-8 * span ||
                           (std::isfinite(upper[i]) && std::abs(theta[i] - upper[i]) <= 1e-8 * span);
@@ -173,7 +200,7 @@ OrderClosureFit fit_order_closure(const std::vector<const io::Profiles*>& profil
   for (const MapToFit& m : maps) {
     Eigen::VectorXd r;
     Eigen::Matrix<double, Eigen::Dynamic, kParameters, Eigen::RowMajor> J;
-    evaluate(m, theta, r, J);
+    evaluate(m, form, theta, r, J);
     Eigen::MatrixXd Jf(J.rows(), f);
     for (int a = 0; a < f; ++a) Jf.col(a) = J.col(free[a]);
     bread += Jf.transpose() * Jf;

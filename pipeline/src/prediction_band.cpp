@@ -22,10 +22,6 @@ struct Slot {
   double standard_error = 0.0;
 };
 
-constexpr double fitting::OrderClosure::*kClosureMembers[] = {
-    &fitting::OrderClosure::q_disordered, &fitting::OrderClosure::q_wall, &fitting::OrderClosure::length_0,
-    &fitting::OrderClosure::length_per_wall_friction};
-
 double& rheology_slot(fitting::RheologyParameters& p, fitting::Parameter which) {
   switch (which) {
     case fitting::Parameter::mu_s: return p.mu_s;
@@ -74,7 +70,7 @@ std::vector<Slot> slots_of(const BandInputs& in) {
       f.wall_friction_ratio->standard_error > 0.0)
     slots.push_back({Group::wall_ratio, 0, false, f.wall_friction_ratio->standard_error});
   if (in.from_closure && f.order_closure)
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < int(f.order_closure->parameter_count()); ++i) {
       const double se = f.order_closure_fit.standard_error[std::size_t(i)];
       if (std::isfinite(se) && se > 0.0) slots.push_back({Group::closure, i, false, se});
     }
@@ -121,7 +117,7 @@ fitting::RheologyFile moved(const fitting::RheologyFile& f, const std::vector<Sl
     } else if (slot.group == Group::nonlocal_amplitude) {
       m.nonlocal_amplitude->value += d;
     } else {
-      (*m.order_closure).*kClosureMembers[slot.index] += d;
+      (*m.order_closure).*fitting::kOrderClosureMembers[std::size_t(slot.index)] += d;
     }
   }
   return m;

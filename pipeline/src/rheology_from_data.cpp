@@ -48,13 +48,13 @@ void keep_if_steady(TrainingData& data, const io::Profiles& profiles, const std:
 }
 
 // Step 7: the closure needs two wall frictions (ℓ1 = dℓ/dμpw).
-std::optional<OrderClosureFit> order_closure_of(const TrainingData& data) {
+std::optional<OrderClosureFit> order_closure_of(const TrainingData& data, fitting::OrderClosureForm form) {
   std::set<double> wall_frictions;
   std::vector<const io::Profiles*> profiles;
   for (const io::Profiles& p : data.steady_profiles)
     wall_frictions.insert(p.scene.channel.wall_friction), profiles.push_back(&p);
   if (wall_frictions.size() < 2) return std::nullopt;
-  return fit_order_closure(profiles, data.steady_sources);
+  return fit_order_closure(profiles, data.steady_sources, form);
 }
 
 }  // namespace
@@ -107,7 +107,7 @@ RheologyFitResult fit_rheology_file(const fitting::BinSelection& selection, cons
   if (!data.wall.wall_stress.empty()) result.file.wall_friction_ratio = fitting::wall_friction_ratio(data.wall);
   if (!(result.file.rheology.ordered.q6 > result.file.rheology.disordered.q6))
     throw Error("fit: the ordered bins' mean q6 does not exceed the disordered bins' (check the thresholds)");
-  result.order_closure = order_closure_of(data);
+  result.order_closure = order_closure_of(data, settings.order_closure_form);
   if (result.order_closure) {
     result.file.order_closure = result.order_closure->closure;
     result.file.order_closure_fit = result.order_closure->summary;

@@ -12,6 +12,7 @@ namespace granflow::fitting {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::string kTable1 = GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json";
 
@@ -109,7 +110,9 @@ TEST(RheologyFile, OrderClosureRoundTripsAndIsOptional) {
   RheologyFile file = read_rheology_file(kTable1);
   EXPECT_FALSE(file.order_closure.has_value()) << "older files have no closure and stay valid";
   file.order_closure = OrderClosure{0.03, 0.97, 0.85, 12.5};
-  file.order_closure_fit.standard_error = {std::nan(""), 0.01, 0.05, 2.0};
+  file.order_closure_fit.standard_error.fill(std::nan(""));
+  file.order_closure_fit.standard_error[1] = 0.01, file.order_closure_fit.standard_error[2] = 0.05;
+  file.order_closure_fit.standard_error[3] = 2.0;
   for (auto& row : file.order_closure_fit.covariance) row.fill(0.0);
   file.order_closure_fit.covariance[1][1] = 1e-4;
   file.order_closure_fit.covariance[0][0] = std::nan("");
@@ -127,6 +130,24 @@ TEST(RheologyFile, OrderClosureRoundTripsAndIsOptional) {
   EXPECT_TRUE(std::isnan(back.order_closure_fit.covariance[0][0]));
   EXPECT_EQ(back.order_closure_fit.n_points, 880);
   EXPECT_EQ(back.order_closure_fit.scenes, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(back.order_closure->form, OrderClosureForm::wall_nucleation);
+  EXPECT_THAT(rheology_to_json(file), Not(HasSubstr("q_ordered"))) << "the wall form writes its four parameters";
+
+  // The stress_ratio form: seven parameters and a 7 × 7 covariance.
+  file.order_closure->form = OrderClosureForm::stress_ratio;
+  file.order_closure->q_ordered = 0.6, file.order_closure->stress_ratio_threshold = 0.47;
+  file.order_closure->stress_ratio_width = 0.02;
+  file.order_closure_fit.standard_error[6] = 0.004;
+  file.order_closure_fit.covariance[6][5] = 3e-5;
+  const RheologyFile stress = parse_rheology(rheology_to_json(file), "r.json");
+  ASSERT_TRUE(stress.order_closure.has_value());
+  EXPECT_EQ(stress.order_closure->form, OrderClosureForm::stress_ratio);
+  EXPECT_DOUBLE_EQ(stress.order_closure->q_ordered, 0.6);
+  EXPECT_DOUBLE_EQ(stress.order_closure->stress_ratio_threshold, 0.47);
+  EXPECT_DOUBLE_EQ(stress.order_closure->stress_ratio_width, 0.02);
+  EXPECT_DOUBLE_EQ(stress.order_closure_fit.standard_error[6], 0.004);
+  EXPECT_DOUBLE_EQ(stress.order_closure_fit.covariance[6][5], 3e-5);
+  EXPECT_NEAR(stress.order_closure->ordered_share(0.47), 0.5, 1e-15);
 }
 
 TEST(RheologyFile, BadOrderClosureIsNamed) {
@@ -146,7 +167,13 @@ TEST(RheologyFile, BadOrderClosureIsNamed) {
   EXPECT_EQ(with(R"({"q_disordered": 0.03, "q_wall": 0.97, "length_0": 0.85, "length_per_wall_friction": -1})"),
             "r.json: order_closure.length_per_wall_friction must be non-negative");
   EXPECT_EQ(with(R"({"form": "tanh", )" + ok + "}"),
-            "r.json: order_closure.form \"tanh\" is not supported (only \"wall_nucleation\")");
+            "r.json: order_closure.form \"tanh\" is not supported (\"wall_nucleation\" or \"stress_ratio\")");
+  EXPECT_EQ(with(R"({"form": "stress_ratio", )" + ok + "}"), "r.json: order_closure.q_ordered is missing");
+  const std::string stress = ok + R"(, "q_ordered": 0.6, "stress_ratio_threshold": 0.47)";
+  EXPECT_EQ(with(R"({"form": "stress_ratio", )" + stress + R"(, "stress_ratio_width": 0})"),
+            "r.json: order_closure.stress_ratio_width must be positive");
+  EXPECT_EQ(with(R"({"form": "stress_ratio", )" + stress + R"(, "stress_ratio_width": 0.02, "covariance": [[1]]})"),
+            "r.json: order_closure.covariance must be a 7 × 7 array");
   EXPECT_EQ(with(R"({"q_disordered": "x", "q_wall": 0.97, "length_0": 0.85, "length_per_wall_friction": 12.5})"),
             "r.json: order_closure.q_disordered must be a number");
   EXPECT_EQ(with("{" + ok + R"(, "covariance": [[1, 2]]})"), "r.json: order_closure.covariance must be a 4 × 4 array");

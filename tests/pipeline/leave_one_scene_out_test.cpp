@@ -19,9 +19,9 @@ namespace granflow::pipeline {
 namespace {
 
 // Held-out thresholds (measured worst in the comment beside each).
-constexpr double kFlowRate = 0.65;  // |Q_c − Q_d| / Q_d: worst 0.568 (μpw = 0.15), target 0.15
-constexpr double kQ6Rms = 0.37;     // RMS over the flowing bins: worst 0.337 (μpw = 0.1), target 0.15
-constexpr double kFixedBed = 5.0;   // |bed_c − bed_d| in d: worst 4.51 (μpw = 0.1), target 2
+constexpr double kFlowRate = 0.55;  // |Q_c − Q_d| / Q_d: worst 0.499 (μpw = 0.15), target 0.15
+constexpr double kQ6Rms = 0.30;     // RMS over the flowing bins: worst 0.279 (μpw = 0.1), target 0.15
+constexpr double kFixedBed = 4.0;   // |bed_c − bed_d| in d: worst 3.36 (μpw = 0.1), target 2
 
 // One test: ctest runs each test in its own process, and the leave-one-out is the whole cost.
 TEST(LeaveOneSceneOut, HeldOutScenesFromTheSceneAlone) {

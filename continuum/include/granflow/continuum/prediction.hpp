@@ -17,6 +17,10 @@
 //                           ([continuum] breakdown = "extend"); `granflow predict` refuses it otherwise.
 // No steady state (tan β ≥ μm(q6) at the free surface, where walls carry no load since P → 0, or
 // no solver reaching one) is a granflow::Error(no_solution) with one line.
+//
+// An order closure of the stress_ratio form (fitting/order_closure.hpp) orders on the flow's own
+// stress ratio: the flow and the order field are then solved in turn until the field is still
+// (at most 30 passes, else an Error(no_solution) saying by how much it still moved).
 #include <functional>
 #include <memory>
 #include <string>
@@ -67,6 +71,7 @@ struct Prediction {
   double gravity_force = 0.0, base_force = 0.0, wall_force = 0.0;  // per unit length downslope
   int nonlocal_iterations = 0;         // fixed-point iterations of the nonlocal rheology (0: local)
   double nonlocal_amplitude = 0.0;     // the A it used (0: local)
+  int order_passes = 0;                // flow solves of the order closure's stress_ratio form (0: q6 given)
   SolverStats stats;
   double run_time_seconds = 0.0;
 };

@@ -2,7 +2,9 @@
 // The order parameter q6 on the continuum grid: a uniform value, the q6 map of a profiles file
 // (its bin centres) interpolated bilinearly to the cell centres, held constant beyond the outermost
 // bin centres, or the order-field closure of a rheology file solved on the grid itself
-// (order_field.hpp), which follows the height as the prediction iterates it.
+// (order_field.hpp), which follows the height as the prediction iterates it and, in its
+// stress_ratio form, the flow's stress ratio (prediction.hpp solves the two together).
+#include <limits>
 #include <string>
 
 #include "granflow/continuum/cross_section_grid.hpp"
@@ -14,6 +16,15 @@ namespace granflow::continuum {
 
 enum class Q6Kind { uniform, tabulated, closure };
 
+// The flow's stress ratio μ_c that the closure's stress_ratio form orders on: uniform (the guess
+// before a flow is solved) or tabulated at the centres of a solved field's cells, interpolated
+// like a q6 map.
+struct StressRatioMap {
+  double uniform = std::numeric_limits<double>::quiet_NaN();  // NaN: not known (no flow solved)
+  Eigen::VectorXd y, z;   // tabulated: cell centres (increasing); empty: uniform
+  io::SectionMap values;  // tabulated: [ny][nz]
+};
+
 // q6 as a function of the cross-section.
 struct Q6Source {
   Q6Kind kind = Q6Kind::uniform;
@@ -22,6 +33,7 @@ struct Q6Source {
   io::SectionMap values;               // tabulated: [ny][nz]
   fitting::OrderClosure closure;       // closure
   double wall_friction = 0.0;          // closure: the scene's particle–wall μpw
+  StressRatioMap stress_ratio;         // closure, stress_ratio form: the flow's μ_c
   std::string source;  // for messages and notes: "uniform 0.08", the profiles file, "closure (file)"
 };
 

@@ -9,8 +9,9 @@
 // "continuum" (friction_measure.hpp) says which μ and I the parameters describe. Optional
 // "wall_friction_ratio": {value, stderr, n_points, n_contact_points (of them, τw from the wall
 // contacts; fitting/wall_friction.hpp)}: the continuum's wall friction is value · μpw
-// (wall_friction.hpp); without it, μpw. Optional "order_closure": {form: "wall_nucleation",
-// q_disordered, q_wall, length_0, length_per_wall_friction, and from the fit stderr{...},
+// (wall_friction.hpp); without it, μpw. Optional "order_closure": {form: "wall_nucleation" |
+// "stress_ratio", q_disordered, q_wall, length_0, length_per_wall_friction, with stress_ratio also
+// q_ordered, stress_ratio_threshold, stress_ratio_width, and from the fit stderr{...},
 // covariance [[...]], n_points, rms, scenes} (order_closure.hpp): with it, `predict` without a q6
 // map predicts the order field. Optional "nonlocal": {amplitude, and from the fit stderr,
 // n_points, effective_points, rms_log_velocity, scenes} (nonlocal_amplitude.hpp): the A of the

@@ -58,6 +58,7 @@ struct RheologyFitSettings {
   std::optional<fitting::RheologyFile> fallback;  // else the parameters of this file
   bool fit_nonlocal_amplitude = false;            // step 8 (one nonlocal solve per scene and evaluation)
   NonlocalFitForm nonlocal_form;                  // the fluidity equation step 8 fits A with
+  fitting::OrderClosureForm order_closure_form = fitting::OrderClosureForm::stress_ratio;  // step 7
   std::function<void(const std::string&)> progress;  // hears step 8's evaluations (may be empty)
 };
 
