@@ -174,6 +174,7 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
               options.phi_std_floor > 0.0,
           "--mu-std-floor and --phi-std-floor must be finite positive numbers");
   require(options.variance_pool >= 1, "--variance-pool must be >= 1 (got " + std::to_string(options.variance_pool) + ")");
+  const OrderClosureForm order_closure_form = parse_order_closure_form(options.order_closure);
   std::vector<std::string> inputs = options.inputs;
   inputs.push_back(options.fallback);
   io::check_output_file(options.output_path, inputs);
@@ -203,7 +204,7 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   print_selection(selection, settings.rules, options.inputs.size());
   if (!options.fallback.empty()) settings.fallback = read_rheology_file(options.fallback);
   settings.fit_nonlocal_amplitude = !options.no_nonlocal;
-  settings.order_closure_form = parse_order_closure_form(options.order_closure);
+  settings.order_closure_form = order_closure_form;
   settings.progress = amplitude_progress();
   const pipeline::RheologyFitResult fit = pipeline::fit_rheology_file(selection, data, settings);
   if (settings.progress && fit.nonlocal_amplitude) std::fprintf(stderr, "\n");

@@ -159,6 +159,15 @@ TEST(Fit, ProfilesWrittenByTheDemMeasurementFitEndToEnd) {
   EXPECT_THAT(r.output, HasSubstr("model check (q6-weighted rheology) on 250 flowing bins"));
 }
 
+TEST(Fit, AnUnknownOrderClosureFormIsNamedBeforeAnyWork) {
+  granflow::testing::ScratchFolder dir;
+  Result r = run("fit " + kProfiles + " -o " + dir.file("r.json") + " --order-closure tanh");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("unknown order closure form \"tanh\" (wall_nucleation or stress_ratio)"));
+  EXPECT_EQ(r.output.find("bins:"), std::string::npos) << "refused before the profiles are read";
+  EXPECT_FALSE(std::filesystem::exists(dir.file("r.json")));
+}
+
 TEST(Demo, RunsThePipelineAndWritesTheFigures) {
   granflow::testing::ScratchFolder dir;
   // The demo writes into ./granflow-demo; run it from the scratch folder.
