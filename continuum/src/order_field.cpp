@@ -46,30 +46,27 @@ OrderFieldSolution solve_order_field(const CrossSectionGrid& grid, const fitting
   const Eigen::VectorXd u = field.solve(Eigen::VectorXd::Zero(cells));  // the wall influence
   OrderFieldSolution out;
   out.q6 = Eigen::VectorXd::Constant(cells, closure.q_disordered) + wall_contrast * u;
-  if (!derivatives) {
-    if (bulk) {
-      Eigen::VectorXd S(cells);
-      for (int c = 0; c < cells; ++c) S[c] = closure.ordered_share(stress_ratio[c]);
-      out.q6 += bulk_contrast * field.solve_system(kappa * area.cwiseProduct(S), false);  // (K + κM) v = κ M S
-    }
-    return out;
+  // Ordered share S(μ_c) and the bulk order v: (K + κM) v = κ M S, zero on every side.
+  Eigen::VectorXd S, v;
+  if (bulk) {
+    S.resize(cells);
+    for (int c = 0; c < cells; ++c) S[c] = closure.ordered_share(stress_ratio[c]);
+    v = field.solve_system(kappa * area.cwiseProduct(S), false);
+    out.q6 += bulk_contrast * v;
   }
+  if (!derivatives) return out;
   auto& d = out.derivative;
   d[0] = Eigen::VectorXd::Ones(cells) - u;  // ∂q6/∂q_d
   d[1] = u;                                 // ∂q6/∂q_w
   Eigen::VectorXd dq_ds = wall_contrast * field.solve_system(area.cwiseProduct(u) * (kappa * kappa), false);
   if (bulk) {
-    // Ordered share S(μ_c) and the bulk order v: (K + κM) v = κ M S, zero on every side.
-    Eigen::VectorXd S(cells), dS_dthreshold(cells), dS_dwidth(cells);
+    Eigen::VectorXd dS_dthreshold(cells), dS_dwidth(cells);
     const double w = closure.stress_ratio_width;
     for (int c = 0; c < cells; ++c) {
-      S[c] = closure.ordered_share(stress_ratio[c]);
       const double slope = S[c] * (1.0 - S[c]) / w;
-      dS_dthreshold[c] = slope;                                                   // ∂S/∂μ* = S(1 − S)/w
+      dS_dthreshold[c] = slope;                                                       // ∂S/∂μ* = S(1 − S)/w
       dS_dwidth[c] = slope * (stress_ratio[c] - closure.stress_ratio_threshold) / w;  // ∂S/∂w
     }
-    const Eigen::VectorXd v = field.solve_system(kappa * area.cwiseProduct(S), false);
-    out.q6 += bulk_contrast * v;
     d[0] -= v;  // ∂q6/∂q_d = 1 − u − v
     dq_ds += bulk_contrast * field.solve_system((kappa * kappa) * area.cwiseProduct(v - S), false);
     d[4] = v;   // ∂q6/∂q_o
