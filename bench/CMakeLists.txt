@@ -14,7 +14,7 @@ target_link_libraries(fit_bench PRIVATE granflow_fitting)
 add_dependencies(benchmarks fit_bench)
 
 add_executable(continuum_bench continuum_bench.cpp)
-target_link_libraries(continuum_bench PRIVATE granflow_continuum granflow_fitting granflow_io)
+target_link_libraries(continuum_bench PRIVATE granflow_pipeline granflow_continuum granflow_fitting granflow_io)
 target_compile_definitions(continuum_bench PRIVATE GRANFLOW_SOURCE_DATA="${CMAKE_SOURCE_DIR}/data")
 add_dependencies(benchmarks continuum_bench)
 

@@ -3,7 +3,8 @@
 // cross-section (H = 40, W = 10, μw = 0.1, β = 28°, disordered Table I rheology) against a 4×
 // refined solution. The order field (the closure's screened Poisson solve) against its 1D limit
 // cosh(z/ℓ)/cosh(W/2ℓ), a whole prediction from the scene alone (the shipped fit's closure at
-// μpw = 0.15, the height from the particle count) against a refined one, and the nonlocal
+// μpw = 0.15, the height from the particle count) against a refined one, and its time on every
+// shipped steady scene beside the same prediction with the DEM's q6 map, and the nonlocal
 // rheology beside the local one on the same scene (run time and the fixed bed against refined). Run: build/bench/continuum_bench [--quick] [--methods kinsol,cvode]
 // (--quick: coarser reference and no ny > 256 in 1D; the CVODE rows of the cross-section take
 // minutes, --methods kinsol leaves them out)
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <ctime>
 #include <numbers>
 #include <sstream>
@@ -22,6 +24,7 @@
 #include "granflow/continuum/prediction.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
+#include "granflow/pipeline/shipped_data.hpp"
 #include "../tests/continuum/continuum_scenes.hpp"
 
 using namespace granflow;
@@ -183,6 +186,37 @@ void scene_alone_table(bool quick) {
   }
 }
 
+// The target of a closure prediction (under 200 ms): every shipped steady scene from its scene
+// file alone with the shipped closure (the order field and the flow solved together), beside the
+// same scene with its DEM q6 map given, at the scene's own grid.
+void scene_alone_scenes_table() {
+  const fitting::RheologyFile file = fitting::read_rheology_file(GRANFLOW_SOURCE_DATA "/rheology/fitted_continuum.json");
+  if (!file.order_closure) return;
+  std::printf("\nFrom the scene alone, every shipped steady scene (shipped fit and closure, the scene's own grid): "
+              "the coupled solve beside the DEM's q6 map given\n");
+  std::printf("%-38s %7s %12s %12s %7s %12s %12s\n", "scene", "grid", "closure [ms]", "cpu [ms]", "passes",
+              "DEM map [ms]", "cpu [ms]");
+  const pipeline::ShippedData data = pipeline::read_shipped_data(GRANFLOW_SOURCE_DATA);
+  for (std::size_t i = 0; i < data.steady.size(); ++i) {
+    const io::Profiles& profiles = *data.steady[i];
+    const std::string name = std::filesystem::path(data.steady_paths[i]).stem().string();
+    const io::Scene scene = fitting::continuum_scene(file, profiles.scene);
+    const continuum::Q6Source closure =
+        continuum::q6_from_closure(*file.order_closure, profiles.scene.channel.wall_friction, file.source);
+    const continuum::Q6Source dem = continuum::q6_from_profile_map(profiles);
+    const std::string grid = std::to_string(scene.continuum.ny) + "x" + std::to_string(scene.continuum.nz);
+    try {
+      continuum::Prediction p;
+      const Timing alone = best_time([&] { p = continuum::predict(scene, file.rheology, closure); });
+      const Timing given = best_time([&] { continuum::predict(scene, file.rheology, dem); });
+      std::printf("%-38s %7s %12.1f %12.1f %7d %12.1f %12.1f\n", name.c_str(), grid.c_str(), 1e3 * alone.wall, 1e3 * alone.cpu,
+                  p.order_passes, 1e3 * given.wall, 1e3 * given.cpu);
+    } catch (const Error& e) {
+      std::printf("%-38s %7s %s\n", name.c_str(), grid.c_str(), e.what());
+    }
+  }
+}
+
 void nonlocal_table(bool quick) {
   const fitting::RheologyFile file = fitting::read_rheology_file(GRANFLOW_SOURCE_DATA "/rheology/fitted_continuum.json");
   io::Scene base = io::read_scene_file(GRANFLOW_SOURCE_DATA "/scenes/paper_b28_n4500_l10_mupw0.15.toml");
@@ -261,6 +295,7 @@ int main(int argc, char** argv) {
   cross_section_table(r, quick, methods);
   order_field_table();
   scene_alone_table(quick);
+  scene_alone_scenes_table();
   nonlocal_table(quick);
   nonlocal_solver_table();
   return 0;

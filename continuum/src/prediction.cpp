@@ -3,13 +3,16 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
+#include "granflow/continuum/anderson_acceleration.hpp"
 #include "granflow/continuum/continuation.hpp"
 #include "granflow/continuum/height_from_particle_count.hpp"
 #include "granflow/continuum/momentum_balance.hpp"
 #include "granflow/continuum/nonlocal_fluidity.hpp"
 #include "granflow/continuum/nonlocal_newton.hpp"
+#include "granflow/continuum/order_field.hpp"
 #include "granflow/fitting/nonlocal_amplitude.hpp"
 #include "granflow/io/error.hpp"
 
@@ -235,13 +238,54 @@ double next_height(double H, double F, double H_prev, double F_prev, bool have_p
   return secant;
 }
 
-// The steady flow: continuation of the regularisation from the Bagnold guess, then the mass
-// balance for H (next_height), each new height re-solved at the final ε — by Newton from the last
-// height's state, or where Newton cannot follow, by the continuation again from that state.
-ContinuationResult solve_flowing(SteadySolve& s, const ContinuationOptions& copt) {
+// A solved steady state another solve of the same scene may start from (a pass of the coupled
+// order field, whose laws differ from the last pass's by little): the reduced problem it was
+// solved on, its height, state and final regularisation.
+struct WarmStart {
+  Reduction reduction = Reduction::full_width;
+  double H = 0.0;
+  Eigen::VectorXd u, phi;
+  double epsilon = 0.0, flow_rate_change = 0.0;
+  std::string regularisation_limited_by;
+};
+
+// The first level of the steady flow. Cold: the continuation of the regularisation from the
+// Bagnold guess. Warm: Newton at the warm start's final ε from its state, which keeps that ε and
+// its last measured regularisation error; where Newton cannot reach it from there, the cold path.
+ContinuationResult solve_first_level(SteadySolve& s, const ContinuationOptions& copt, const WarmStart* warm,
+                                     std::unique_ptr<KinsolSteadySolver>& newton) {
+  SolverStats tried;
+  if (warm) {
+    const Eigen::VectorXd u_cold = s.u;
+    s.u = warm->u;
+    s.reduced.set_phi(warm->phi);
+    s.reduced.set_regularisation(warm->epsilon, warm->epsilon * s.p.d);
+    try {
+      solve_level(s.reduced, s.u, newton_first(copt), tried, &newton);
+      ContinuationResult cr;
+      cr.stats = tried;
+      cr.epsilon = warm->epsilon;
+      cr.flow_rate = solid_flow_rate(s.reduced, s.u);
+      cr.flow_rate_change = warm->flow_rate_change;
+      cr.regularisation_limited_by = warm->regularisation_limited_by;
+      return cr;
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::no_solution) throw;
+      s.u = u_cold;
+    }
+  }
   s.reduced.set_phi(s.phi);
-  std::unique_ptr<KinsolSteadySolver> newton;
   ContinuationResult cr = solve_with_continuation(s.reduced, s.u, copt, &newton);
+  cr.stats = tried += cr.stats;
+  return cr;
+}
+
+// The steady flow: the first level (solve_first_level), then the mass balance for H
+// (next_height), each new height re-solved at the final ε — by Newton from the last height's
+// state, or where Newton cannot follow, by the continuation again from that state.
+ContinuationResult solve_flowing(SteadySolve& s, const ContinuationOptions& copt, const WarmStart* warm) {
+  std::unique_ptr<KinsolSteadySolver> newton;
+  ContinuationResult cr = solve_first_level(s, copt, warm, newton);
   double H_prev = 0.0, F_prev = 0.0;
   for (int iteration = 0; s.height_from_count; ++iteration) {
     const double F = s.height_for_mass();
@@ -506,19 +550,21 @@ struct LocalSteadyState {
 };
 
 LocalSteadyState solve_local(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
-                             const PredictionOptions& options) {
+                             const PredictionOptions& options, const WarmStart* warm = nullptr) {
   const auto start = std::chrono::steady_clock::now();
   const auto& cs = scene.continuum;
   const double particle_volume =
       total_particle_volume(scene.particles.count, scene.particles.diameter, scene.particles.polydispersity);
   const Physics p = physics_of(scene);
-  const double H = initial_height(scene, rheology, particle_volume);
+  const double H = warm ? warm->H : initial_height(scene, rheology, particle_volume);
   SectionLaws section = section_laws(scene, p, rheology, q6, H);
   require_steady_state_possible(p, section);
 
-  // Set up: the problem the scene needs (1D, half or full width) and the Bagnold guess.
+  // Set up: the problem the scene needs (1D, half or full width) and the Bagnold guess; a warm
+  // start only where it was solved on the same reduced problem.
   Prediction result;
   result.reduction = reduction_for(p, section.q6, options.reduce);
+  if (warm && warm->reduction != result.reduction) warm = nullptr;
   MomentumBalance reduced = build_reduced(result.reduction, p, scene, H, section.laws);
   LocalSteadyState local{SteadySolve{scene, rheology, q6, p, result.reduction, !cs.height.has_value(), particle_volume,
                                      H, std::move(section), std::move(reduced), {}, {}, {}, {}},
@@ -535,7 +581,7 @@ LocalSteadyState solve_local(const io::Scene& scene, const fitting::Rheology& rh
     local.copt.tolerance = cs.tolerance;
     local.copt.regularisation = cs.regularisation;
     local.copt.progress = options.progress;
-    const ContinuationResult cr = solve_flowing(s, local.copt);
+    const ContinuationResult cr = solve_flowing(s, local.copt, warm);
     result.stats = cr.stats;
     result.regularisation = cr.epsilon;
     result.regularisation_flow_rate_change = cr.flow_rate_change;
@@ -609,60 +655,105 @@ const char* name_of(Reduction reduction) {
 
 namespace {
 
-// The steady state for one q6 source, local or nonlocal as the scene asks.
-Prediction predict_for_order(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
-                             const PredictionOptions& options) {
-  LocalSteadyState local = solve_local(scene, rheology, q6, options);
+// The steady state for one q6 source, local or nonlocal as the scene asks, and its local steady
+// state as a warm start for another solve of the scene (none where it is at rest).
+struct SolvedForOrder {
+  Prediction prediction;
+  std::optional<WarmStart> warm;
+};
+
+SolvedForOrder solve_for_order(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
+                               const PredictionOptions& options, const WarmStart* warm = nullptr) {
+  LocalSteadyState local = solve_local(scene, rheology, q6, options, warm);
   Prediction& result = local.result;
+  std::optional<WarmStart> solved;
+  if (result.outcome != Outcome::static_bed)
+    solved = WarmStart{local.s.reduction,    local.s.H,
+                       local.s.u,            local.s.reduced.phi(),
+                       result.regularisation, result.regularisation_flow_rate_change,
+                       result.regularisation_limited_by};
   if (scene.continuum.rheology == io::RheologyModel::nonlocal)
     relax_to_nonlocal(local.s, scene.continuum.nonlocal_amplitude.value_or(fitting::kGlassBeadAmplitude), local.copt,
                       result);
   finish(local.s, result);
-  return std::move(result);
+  return {std::move(result), std::move(solved)};
 }
 
 bool orders_on_the_flow(const Q6Source& q6) {
   return q6.kind == Q6Kind::closure && q6.closure.form == fitting::OrderClosureForm::stress_ratio;
 }
 
-// The largest |Δq6| between two fields of the same shape (cells matched by index: the grid
-// follows the height), +∞ if the shapes differ.
-double largest_order_change(const io::Field& a, const io::Field& b) {
-  const io::SectionMap &qa = a.maps.at("q6"), &qb = b.maps.at("q6");
-  if (qa.rows() != qb.rows() || qa.cols() != qb.cols()) return std::numeric_limits<double>::infinity();
-  return (qa - qb).cwiseAbs().maxCoeff();
+// The flow's cell stress ratios /field/mu as cell values, tan β where a cell carries no stress
+// (P = 0).
+Eigen::VectorXd stress_ratio_cells(const io::Field& field, double tan_beta) {
+  const io::SectionMap& mu = field.maps.at("mu");
+  Eigen::VectorXd cells(mu.size());
+  for (Eigen::Index j = 0; j < mu.rows(); ++j)
+    for (Eigen::Index k = 0; k < mu.cols(); ++k)
+      cells[j * mu.cols() + k] = std::isfinite(mu(j, k)) ? mu(j, k) : tan_beta;
+  return cells;
 }
 
-// The order field of the stress_ratio closure and the flow, solved in turn (docs/numerics.md
-// "The order field"): from μ_c = tan β (the stress ratio of a channel whose walls carry no
-// shear), each pass solves the flow for the order field of the previous pass's stress ratio,
-// until the field is still — max |Δq6| ≤ kOrderTolerance over the cells and the flow rate within
-// kOrderFlowRateTolerance relative — or kMaxOrderPasses pass without it (an Error).
-constexpr int kMaxOrderPasses = 30;
+io::SectionMap as_section_map(const Eigen::VectorXd& cells, Eigen::Index ny, Eigen::Index nz) {
+  io::SectionMap m(ny, nz);
+  for (Eigen::Index j = 0; j < ny; ++j)
+    for (Eigen::Index k = 0; k < nz; ++k) m(j, k) = cells[j * nz + k];
+  return m;
+}
+
+// The order field of the stress_ratio closure and the flow, solved together (docs/numerics.md
+// "The order field"). The fixed point is μ_c = G(μ_c): G solves the whole prediction with the
+// closure's order field of μ_c and returns the flow's own cell stress ratios. The first pass takes
+// μ_c = tan β (a channel whose walls carry no shear); the later ones iterate G,
+// Anderson-accelerated (anderson_acceleration.hpp), each flow solve warm-started from the last
+// one's state. A pass is the answer when its order field is the closure's field of its own flow,
+//   max |q6(G(μ_c)) − q6(μ_c)| ≤ kOrderTolerance over the cells,
+// and its flow rate is within kOrderFlowRateTolerance (relative) of the last pass's; after
+// kMaxOrderPasses passes without that it is an Error. An accelerated μ_c the flow solve cannot
+// take is replaced by the plain G of the last pass, with the history cleared.
+constexpr int kMaxOrderPasses = 30, kOrderAccelerationDepth = 4;
 constexpr double kOrderTolerance = 1e-3, kOrderFlowRateTolerance = 1e-4;
 
 Prediction predict_with_order_on_the_flow(const io::Scene& scene, const fitting::Rheology& rheology, Q6Source q6,
                                           const PredictionOptions& options) {
   const double tan_beta = std::tan(io::inclination_rad(scene.channel));
+  const auto& cs = scene.continuum;
+  const Eigen::Index ny = static_cast<Eigen::Index>(cs.ny), nz = static_cast<Eigen::Index>(cs.nz);
   q6.stress_ratio = StressRatioMap{tan_beta, {}, {}, {}};
-  Prediction previous = predict_for_order(scene, rheology, q6, options);
-  previous.order_passes = 1;
+  SolvedForOrder last = solve_for_order(scene, rheology, q6, options);
+  last.prediction.order_passes = 1;
+  AndersonAcceleration acceleration(kOrderAccelerationDepth, 1.0);
+  Eigen::VectorXd plain = stress_ratio_cells(last.prediction.field, tan_beta), input = plain;
   double change = std::numeric_limits<double>::infinity(), rate_change = change;
   for (int pass = 2; pass <= kMaxOrderPasses; ++pass) {
-    io::SectionMap mu_c = previous.field.maps.at("mu");
-    for (Eigen::Index c = 0; c < mu_c.size(); ++c)
-      if (!std::isfinite(mu_c.data()[c])) mu_c.data()[c] = tan_beta;  // no stress there (P = 0)
-    q6.stress_ratio = StressRatioMap{tan_beta, previous.field.y, previous.field.z, mu_c};
-    Prediction next = predict_for_order(scene, rheology, q6, options);
-    change = largest_order_change(next.field, previous.field);
-    rate_change = std::abs(next.flow_rate - previous.flow_rate) / std::max(std::abs(next.flow_rate), 1e-300);
-    next.order_passes = pass;
-    previous = std::move(next);
-    if (change <= kOrderTolerance && rate_change <= kOrderFlowRateTolerance) return previous;
+    const io::Field& previous = last.prediction.field;
+    q6.stress_ratio = StressRatioMap{tan_beta, previous.y, previous.z, as_section_map(input, ny, nz)};
+    SolvedForOrder next;
+    try {
+      next = solve_for_order(scene, rheology, q6, options, last.warm ? &*last.warm : nullptr);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::no_solution || !acceleration.restart()) throw;
+      input = plain;
+      continue;
+    }
+    next.prediction.order_passes = pass;
+    // The closure's field of this pass's own flow, on its grid, against the field it was solved with.
+    const Eigen::VectorXd output = stress_ratio_cells(next.prediction.field, tan_beta);
+    const CrossSectionGrid grid = make_grid(static_cast<int>(ny), static_cast<int>(nz), next.prediction.height,
+                                            -0.5 * scene.channel.width, 0.5 * scene.channel.width, cs.stretching,
+                                            true, true);
+    const io::SectionMap own = order_field(grid, q6.closure, q6.wall_friction, output);
+    change = (own - next.prediction.field.maps.at("q6")).cwiseAbs().maxCoeff();
+    rate_change = std::abs(next.prediction.flow_rate - last.prediction.flow_rate) /
+                  std::max(std::abs(next.prediction.flow_rate), 1e-300);
+    last = std::move(next);
+    if (change <= kOrderTolerance && rate_change <= kOrderFlowRateTolerance) return std::move(last.prediction);
+    plain = output;
+    input = acceleration.next(input, output - input).cwiseMax(0.0);  // a stress ratio is not negative
   }
   throw Error(scene.source + ": the order field of the closure and the flow did not settle in " +
-                  std::to_string(kMaxOrderPasses) + " passes (q6 still changed by " + number(change) +
-                  ", the flow rate by " + number(rate_change) + " relative)",
+                  std::to_string(kMaxOrderPasses) + " passes (q6 still differed from its own flow's by " +
+                  number(change) + ", the flow rate changed by " + number(rate_change) + " relative)",
               ErrorKind::no_solution);
 }
 
@@ -672,7 +763,7 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
                    const PredictionOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   Prediction result = orders_on_the_flow(q6) ? predict_with_order_on_the_flow(scene, rheology, q6, options)
-                                             : predict_for_order(scene, rheology, q6, options);
+                                             : solve_for_order(scene, rheology, q6, options).prediction;
   result.field.attributes["order_passes"] = result.order_passes;
   record_run_time(seconds_since(start), result);
   return result;

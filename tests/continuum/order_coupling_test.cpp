@@ -54,8 +54,8 @@ TEST(OrderCoupling, TheOrderFieldIsTheClosureOfTheFlowsOwnStressRatio) {
   for (int j = 0; j < grid.ny(); ++j)
     for (int k = 0; k < grid.nz(); ++k) mu_c[grid.index(j, k)] = mu(j, k);
   const io::SectionMap own = order_field(grid, closure(), 0.0, mu_c);
-  // the passes stop when q6 moved by at most 1e-3: the last field is that close to its own
-  EXPECT_LT((own - p.field.maps.at("q6")).cwiseAbs().maxCoeff(), 2e-3);
+  // the passes stop when the field is within 1e-3 of the closure of its own flow
+  EXPECT_LE((own - p.field.maps.at("q6")).cwiseAbs().maxCoeff(), 1e-3);
 }
 
 }  // namespace

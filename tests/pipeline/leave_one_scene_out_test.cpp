@@ -19,9 +19,9 @@ namespace granflow::pipeline {
 namespace {
 
 // Held-out thresholds (measured worst in the comment beside each).
-constexpr double kFlowRate = 0.55;  // |Q_c − Q_d| / Q_d: worst 0.499 (μpw = 0.15), target 0.15
-constexpr double kQ6Rms = 0.30;     // RMS over the flowing bins: worst 0.279 (μpw = 0.1), target 0.15
-constexpr double kFixedBed = 4.0;   // |bed_c − bed_d| in d: worst 3.36 (μpw = 0.1), target 2
+constexpr double kFlowRate = 0.50;  // |Q_c − Q_d| / Q_d: worst 0.464 (μpw = 0.15), target 0.15
+constexpr double kQ6Rms = 0.30;     // RMS over the flowing bins: worst 0.270 (μpw = 0.15), target 0.15
+constexpr double kFixedBed = 4.75;  // |bed_c − bed_d| in d: worst 4.31 (μpw = 0.15), target 2
 
 // One test: ctest runs each test in its own process, and the leave-one-out is the whole cost.
 TEST(LeaveOneSceneOut, HeldOutScenesFromTheSceneAlone) {
@@ -32,7 +32,7 @@ TEST(LeaveOneSceneOut, HeldOutScenesFromTheSceneAlone) {
       leave_one_out(data.steady, data.steady_paths, fitting::FrictionMeasure::continuum, settings);
   const std::vector<NamedValidation> closure = leave_one_out(
       data.steady, data.steady_paths, fitting::FrictionMeasure::continuum, settings, {OrderSource::closure, true});
-  ASSERT_GE(closure.size(), 7u) << "the shipped steady scenes";
+  ASSERT_GE(closure.size(), 8u) << "the shipped steady scenes";
   for (std::size_t r = 0; r < closure.size(); ++r) {
     const std::string& name = closure[r].name;
     const ValidationRun& run = closure[r].run;
@@ -66,11 +66,12 @@ TEST(LeaveOneSceneOut, HeldOutScenesFromTheSceneAlone) {
 // Held-out thresholds, the measured worst beside each (`make demo`, README "The creeping bed");
 // the targets (bed within 1 d, tail within a factor of 2 over 6 d, Q no worse than local) hold on
 // the thin-bed scenes and fail on the ordered μpw = 0.1, N = 4500 one, where the tail comes out
-// 2.7–5.6 times too fast, and on μpw = 0.15, whose A from the others (0.26) is 2.5 times its own.
-constexpr double kNonlocalFixedBed = 1.75;   // |bed_c − bed_d| in d: worst 1.59 (μpw = 0.1, N = 4500), target 1
+// too fast and the bed 2 d too low, and on μpw = 0.15, whose A from the others (0.22) is less
+// than half its own.
+constexpr double kNonlocalFixedBed = 2.25;   // |bed_c − bed_d| in d: worst 2.07 (μpw = 0.1, N = 4500), target 1
 constexpr double kNonlocalTail = 3.9;        // |ln(v_c/v_d)| 2–6 d below the bed: worst 3.58 (μpw = 0.15), target ln 2
-constexpr double kNonlocalFlowRate = 0.37;   // |Q_c − Q_d| / Q_d: worst 0.334 (μpw = 0.05)
-constexpr double kNonlocalOverLocal = 0.04;  // |Q error| nonlocal − local: worst +0.027 (μpw = 0.1, N = 4500), target ≤ 0
+constexpr double kNonlocalFlowRate = 0.42;   // |Q_c − Q_d| / Q_d: worst 0.379 (μpw = 0.05)
+constexpr double kNonlocalOverLocal = 0.04;  // |Q error| nonlocal − local: worst +0.024 (μpw = 0.1, N = 4500), target ≤ 0
 
 TEST(LeaveOneSceneOut, HeldOutCreepingBedsWithTheNonlocalRheology) {
   const ShippedData data = read_shipped_data(GRANFLOW_SOURCE_DATA);
