@@ -1,11 +1,16 @@
 // Work–precision of the continuum solver: run time against error, over grid sizes, tolerances
-// and both SUNDIALS solvers. 1D: against the analytic Bagnold profile. 2D: the reference paper's
-// cross-section (H = 40, W = 10, μw = 0.1, β = 28°, disordered Table I rheology) against a 4×
-// refined solution. The order field (the closure's screened Poisson solve) against its 1D limit
-// cosh(z/ℓ)/cosh(W/2ℓ), a whole prediction from the scene alone (the shipped fit's closure at
-// μpw = 0.15, the height from the particle count) against a refined one, and its time on every
-// shipped steady scene beside the same prediction with the DEM's q6 map, and the nonlocal
-// rheology beside the local one on the same scene (run time and the fixed bed against refined). Run: build/bench/continuum_bench [--quick] [--methods kinsol,cvode]
+// and both SUNDIALS solvers.
+// - 1D: against the analytic Bagnold profile.
+// - 2D: the reference paper's cross-section (H = 40, W = 10, μw = 0.1, β = 28°, disordered
+//   Table I rheology) against a 4× refined solution.
+// - The order field (the closure's screened Poisson solve) against its 1D limit
+//   cosh(z/ℓ)/cosh(W/2ℓ).
+// - A whole prediction from the scene alone (the shipped fit's closure at μpw = 0.15, the height
+//   from the particle count) against a refined one, and its time on every shipped steady scene
+//   beside the same prediction with the DEM's q6 map.
+// - The nonlocal rheology beside the local one on the same scene (run time and the fixed bed
+//   against refined), and its fixed point against one Newton system.
+// Run: build/bench/continuum_bench [--quick] [--methods kinsol,cvode]
 // (--quick: coarser reference and no ny > 256 in 1D; the CVODE rows of the cross-section take
 // minutes, --methods kinsol leaves them out)
 #include <algorithm>
