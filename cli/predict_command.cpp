@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "granflow/continuum/order_steady_states.hpp"
 #include "granflow/continuum/prediction.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
@@ -28,6 +29,7 @@ struct PredictOptions {
   std::string q6;
   std::string output_path;
   bool no_band = false;
+  bool order_branches = false;
   std::vector<std::string> overrides;  // --set SECTION.KEY=VALUE
 };
 
@@ -55,6 +57,23 @@ continuum::Q6Source q6_source(const std::string& text, const fitting::RheologyFi
     return continuum::uniform_q6(*value);
   }
   return continuum::q6_from_profiles(text);
+}
+
+// The steady states from the ordered and the disordered start, written into the field beside the
+// prediction (which keeps the one its own order_start reaches).
+void record_steady_states(const continuum::OrderSteadyStates& states, continuum::Prediction& p) {
+  p.field.attributes["flow_rate_from_ordered_start"] = states.from_ordered.flow_rate;
+  p.field.attributes["flow_rate_from_disordered_start"] = states.from_disordered.flow_rate;
+  p.field.notes["order_steady_states"] = states.two ? "two" : "one";
+}
+
+void print_steady_states(const continuum::OrderSteadyStates& states, const io::Scene& scene) {
+  std::printf("steady states            %s: flow rate %.6g from the ordered start (%d flow solves), %.6g from the "
+              "disordered start (%d)%s%s\n",
+              states.two ? "two" : "one", states.from_ordered.flow_rate, states.from_ordered.order_passes,
+              states.from_disordered.flow_rate, states.from_disordered.order_passes,
+              states.two ? "; written: the one from order_start = " : "",
+              states.two ? io::name_of(scene.continuum.order_start) : "");
 }
 
 void print_summary(const continuum::Prediction& p, const io::Scene& scene, const continuum::Q6Source& q6,
@@ -119,11 +138,20 @@ void run_predict(const PredictOptions& options, const Invocation& invocation) {
   fitting::RheologyFile rheology = fitting::read_rheology_file(options.rheology_path);
   const double mu_pw = particle_scene.channel.wall_friction;
   continuum::Q6Source q6 = q6_source(options.q6, rheology, mu_pw);
+  if (options.order_branches &&
+      !(q6.kind == continuum::Q6Kind::closure && q6.closure.form == fitting::OrderClosureForm::stress_ratio))
+    throw Error("predict: --order-branches needs the stress_ratio order closure of the rheology file and no --q6 (q6 is " +
+                q6.source + ")");
   // The wall friction of the continuum's Coulomb law: the rheology file's effective one; the
   // scene's own stays beside it in the field, for the check that a field is of a scene.
   const io::Scene scene = fitting::continuum_scene(rheology, particle_scene);
   continuum::Prediction p = continuum::predict(scene, rheology.rheology, q6);
   p.field.attributes["scene_wall_friction"] = mu_pw;
+  std::optional<continuum::OrderSteadyStates> states;
+  if (options.order_branches) {
+    states = continuum::order_steady_states(scene, rheology.rheology, q6);
+    record_steady_states(*states, p);
+  }
   if (p.outcome == continuum::Outcome::local_model_breakdown && scene.continuum.breakdown != io::BreakdownPolicy::extend)
     throw Error(p.breakdown.text + "; set [continuum] breakdown = \"extend\" for the well-posed extension; " +
                     options.output_path + " was not written",
@@ -142,6 +170,7 @@ void run_predict(const PredictOptions& options, const Invocation& invocation) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   io::write_field(options.output_path, p.field);
   print_summary(p, scene, q6, band, options.output_path);
+  if (states) print_steady_states(*states, scene);
 }
 
 }  // namespace
@@ -161,6 +190,9 @@ void add_predict_command(CLI::App& app, const Invocation& invocation) {
   predict->add_flag("--no-band", options->no_band,
                     "Skip the prediction band (the fit's covariance carried through two more solves per fitted "
                     "parameter)");
+  predict->add_flag("--order-branches", options->order_branches,
+                    "With the stress_ratio order closure: solve order and flow also from the ordered and the "
+                    "disordered start, and say whether they reach one steady state or two");
   predict->callback([options, invocation] { run_predict(*options, invocation); });
 }
 

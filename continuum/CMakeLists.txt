@@ -5,6 +5,7 @@ add_library(granflow_continuum
   src/cross_section_grid.cpp
   src/screened_poisson.cpp
   src/order_field.cpp
+  src/order_steady_states.cpp
   src/anderson_acceleration.cpp
   src/nonlocal_flow_rule.cpp
   src/nonlocal_fluidity.cpp

@@ -701,17 +701,29 @@ io::SectionMap as_section_map(const Eigen::VectorXd& cells, Eigen::Index ny, Eig
   return m;
 }
 
+// The uniform stress ratio the coupled solve starts from ([continuum] order_start): tan β, the
+// stress ratio of a channel whose walls carry no shear; 0, where the closure's source is q_o; or
+// 10, a stress ratio no dense flow reaches, where it is q_d.
+double starting_stress_ratio(io::OrderStart start, double tan_beta) {
+  switch (start) {
+    case io::OrderStart::flow: return tan_beta;
+    case io::OrderStart::ordered: return 0.0;
+    case io::OrderStart::disordered: return 10.0;
+  }
+  return tan_beta;
+}
+
 // The order field of the stress_ratio closure and the flow, solved together (docs/numerics.md
 // "The order field"). The fixed point is μ_c = G(μ_c): G solves the whole prediction with the
 // closure's order field of μ_c and returns the flow's own cell stress ratios. The first pass takes
-// μ_c = tan β (a channel whose walls carry no shear); the later ones iterate G,
+// a uniform μ_c (starting_stress_ratio); the later ones iterate G,
 // Anderson-accelerated (anderson_acceleration.hpp), each flow solve warm-started from the last
 // one's state. A pass is the answer when its order field is the closure's field of its own flow,
 //   max |q6(G(μ_c)) − q6(μ_c)| ≤ kOrderTolerance over the cells,
 // and its flow rate is within kOrderFlowRateTolerance (relative) of the last pass's; after
 // kMaxOrderPasses passes without that it is an Error. An accelerated μ_c the flow solve cannot
 // take is replaced by the plain G of the last pass, with the history cleared.
-constexpr int kMaxOrderPasses = 30, kOrderAccelerationDepth = 4;
+constexpr int kMaxOrderPasses = 200, kOrderAccelerationDepth = 4;
 constexpr double kOrderTolerance = 1e-3, kOrderFlowRateTolerance = 1e-4;
 
 Prediction predict_with_order_on_the_flow(const io::Scene& scene, const fitting::Rheology& rheology, Q6Source q6,
@@ -719,7 +731,7 @@ Prediction predict_with_order_on_the_flow(const io::Scene& scene, const fitting:
   const double tan_beta = std::tan(io::inclination_rad(scene.channel));
   const auto& cs = scene.continuum;
   const Eigen::Index ny = static_cast<Eigen::Index>(cs.ny), nz = static_cast<Eigen::Index>(cs.nz);
-  q6.stress_ratio = StressRatioMap{tan_beta, {}, {}, {}};
+  q6.stress_ratio = StressRatioMap{starting_stress_ratio(cs.order_start, tan_beta), {}, {}, {}};
   SolvedForOrder last = solve_for_order(scene, rheology, q6, options);
   last.prediction.order_passes = 1;
   AndersonAcceleration acceleration(kOrderAccelerationDepth, 1.0);

@@ -45,6 +45,8 @@ constexpr Spelling<FluidityBase> kFluidityBases[] = {{FluidityBase::zero_flux, "
                                                      {FluidityBase::no_fluidity, "no_fluidity"}};
 constexpr Spelling<NonlocalSolver> kNonlocalSolvers[] = {{NonlocalSolver::fixed_point, "fixed_point"},
                                                          {NonlocalSolver::newton, "newton"}};
+constexpr Spelling<OrderStart> kOrderStarts[] = {
+    {OrderStart::flow, "flow"}, {OrderStart::ordered, "ordered"}, {OrderStart::disordered, "disordered"}};
 
 template <class Choice>
 std::span<const Spelling<Choice>> spellings();
@@ -64,6 +66,8 @@ template <>
 std::span<const Spelling<FluidityBase>> spellings() { return kFluidityBases; }
 template <>
 std::span<const Spelling<NonlocalSolver>> spellings() { return kNonlocalSolvers; }
+template <>
+std::span<const Spelling<OrderStart>> spellings() { return kOrderStarts; }
 
 template <class Choice>
 const char* spelling_of(Choice value) {
@@ -169,6 +173,7 @@ void for_each_key(Scene& s, Visitor&& v) {
   v.choice("continuum", "nonlocal_form", n.nonlocal_form);
   v.choice("continuum", "fluidity_base", n.fluidity_base);
   v.choice("continuum", "nonlocal_solver", n.nonlocal_solver);
+  v.choice("continuum", "order_start", n.order_start);
 }
 
 // Reads each key from a parsed TOML table, checking type and range.
@@ -376,6 +381,7 @@ const char* name_of(RheologyModel value) { return spelling_of(value); }
 const char* name_of(NonlocalForm value) { return spelling_of(value); }
 const char* name_of(FluidityBase value) { return spelling_of(value); }
 const char* name_of(NonlocalSolver value) { return spelling_of(value); }
+const char* name_of(OrderStart value) { return spelling_of(value); }
 
 template <class Choice>
 Choice choice_named(const std::string& name) {
@@ -391,6 +397,7 @@ template RheologyModel choice_named<RheologyModel>(const std::string&);
 template NonlocalForm choice_named<NonlocalForm>(const std::string&);
 template FluidityBase choice_named<FluidityBase>(const std::string&);
 template NonlocalSolver choice_named<NonlocalSolver>(const std::string&);
+template OrderStart choice_named<OrderStart>(const std::string&);
 
 double inclination_rad(const ChannelSpec& channel) {
   return channel.inclination_deg * 3.14159265358979323846 / 180.0;

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../io/test_files.hpp"
+#include "granflow/io/field_file.hpp"
 #include "granflow/io/profiles_file.hpp"
 #include "run_granflow.hpp"
 
@@ -80,6 +81,27 @@ TEST(Validate, Q6SourceClosureScoresTheOrderMap) {
   Result bad = run("validate " + profiles + " --rheology " + shipped + " --q6-source map");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.output, HasSubstr("--q6-source must be dem or closure"));
+}
+
+// predict --order-branches: the shipped closure from the ordered and the disordered start, both
+// flow rates in the field; refused before any solve without the stress_ratio closure.
+TEST(Predict, OrderBranchesReportsTheSteadyStatesOfBothStarts) {
+  const std::string shipped = GRANFLOW_SOURCE_DATA "/rheology/fitted_continuum.json";
+  const std::string scene = GRANFLOW_SOURCE_DATA "/scenes/paper_b28_n4500_l10_mupw0.15.toml";
+  granflow::testing::ScratchFolder dir;
+  const std::string field = dir.file("field.h5");
+  Result r = run("predict " + scene + " --rheology " + shipped + " --no-band --order-branches -o " + field, false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("steady states            one: flow rate"));
+  const granflow::io::Field f = granflow::io::read_field(field);
+  const double ordered = f.attributes.at("flow_rate_from_ordered_start");
+  const double disordered = f.attributes.at("flow_rate_from_disordered_start");
+  EXPECT_NEAR(ordered, disordered, 1e-3 * disordered);
+  EXPECT_NEAR(ordered, f.attributes.at("flow_rate"), 1e-3 * ordered);
+  EXPECT_EQ(f.notes.at("order_steady_states"), "one");
+  Result given = run("predict " + scene + " --rheology " + shipped + " --q6 0.5 --order-branches -o " + field);
+  EXPECT_EQ(given.exit_code, 1);
+  EXPECT_THAT(given.output, HasSubstr("--order-branches needs the stress_ratio order closure"));
 }
 
 // --set overrides a key of the profile's stored scene, checked like a scene file.

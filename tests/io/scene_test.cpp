@@ -155,6 +155,16 @@ TEST(Scene, RheologyModelAndAmplitude) {
               HasSubstr("continuum.nonlocal_solver"));
 }
 
+TEST(Scene, OrderStart) {
+  EXPECT_EQ(parse_scene("", "s.toml").continuum.order_start, OrderStart::flow);
+  EXPECT_EQ(parse_scene("[continuum]\norder_start = \"ordered\"\n", "s.toml").continuum.order_start,
+            OrderStart::ordered);
+  EXPECT_EQ(parse_scene("[continuum]\norder_start = \"disordered\"\n", "s.toml").continuum.order_start,
+            OrderStart::disordered);
+  EXPECT_THAT(error_of("[continuum]\norder_start = \"crystal\"\n"),
+              HasSubstr("continuum.order_start"));
+}
+
 TEST(Scene, WrongTypeIsNamed) {
   EXPECT_EQ(error_of("[channel]\nwidth = \"ten\"\n"), "s.toml: channel.width must be a number, got a string");
   EXPECT_EQ(error_of("[particles]\ncount = 10.5\n"), "s.toml: particles.count must be an integer, got a float");

@@ -20,6 +20,7 @@ enum class RheologyModel { local, nonlocal };              // "local", "nonlocal
 enum class NonlocalForm { steady, dynamic };               // "steady", "dynamic"
 enum class FluidityBase { zero_flux, no_fluidity };        // "zero_flux", "no_fluidity"
 enum class NonlocalSolver { fixed_point, newton };         // "fixed_point", "newton"
+enum class OrderStart { flow, ordered, disordered };       // "flow", "ordered", "disordered"
 
 const char* name_of(ShearRateScheme value);
 const char* name_of(SolverMethod value);
@@ -29,6 +30,7 @@ const char* name_of(RheologyModel value);
 const char* name_of(NonlocalForm value);
 const char* name_of(FluidityBase value);
 const char* name_of(NonlocalSolver value);
+const char* name_of(OrderStart value);
 // The choice spelled `name` in a scene file; throws granflow::Error listing the spellings.
 template <class Choice>
 Choice choice_named(const std::string& name);
@@ -92,6 +94,10 @@ struct ContinuumSpec {
   NonlocalForm nonlocal_form = NonlocalForm::steady;
   FluidityBase fluidity_base = FluidityBase::zero_flux;
   NonlocalSolver nonlocal_solver = NonlocalSolver::fixed_point;  // the coupling of g with the flow
+  // Where the order closure's stress_ratio form starts the coupled solve of order and flow: the
+  // stress ratio tan β of a channel whose walls carry no shear, or the bulk ordered or disordered
+  // throughout (continuum/prediction.hpp); a closure with two steady states keeps the one it reaches.
+  OrderStart order_start = OrderStart::flow;
 };
 
 struct Scene {
