@@ -18,11 +18,8 @@ namespace {
 // Ordered bulk below μ_c = 0.45: between tan 22° = 0.40 and tan 28° = 0.53, the stress ratios of
 // frictionless-walled channels at those inclinations.
 fitting::OrderClosure closure() {
-  fitting::OrderClosure c;
-  c.form = fitting::OrderClosureForm::stress_ratio;
-  c.q_disordered = 0.05, c.q_wall = 0.95, c.length_0 = 1.0, c.length_per_wall_friction = 0.0;
-  c.q_ordered = 0.9, c.stress_ratio_threshold = 0.45, c.stress_ratio_width = 0.01;
-  return c;
+  // q_d, q_w, ℓ0, ℓ1, q_o, μ*, w
+  return {0.05, 0.95, 1.0, 0.0, 0.9, 0.45, 0.01, fitting::OrderClosureForm::stress_ratio};
 }
 
 io::Scene frictionless_channel(double beta_deg) {
@@ -99,11 +96,7 @@ fitting::Rheology weak_ordered_law() {
 }
 
 fitting::OrderClosure sharp_threshold() {
-  fitting::OrderClosure c;
-  c.form = fitting::OrderClosureForm::stress_ratio;
-  c.q_disordered = 0.0, c.q_wall = 1.0, c.length_0 = 1.05, c.length_per_wall_friction = 0.0;
-  c.q_ordered = 0.59, c.stress_ratio_threshold = 0.492, c.stress_ratio_width = 0.004;
-  return c;
+  return {0.0, 1.0, 1.05, 0.0, 0.59, 0.492, 0.004, fitting::OrderClosureForm::stress_ratio};
 }
 
 TEST(OrderCoupling, BothStartsFindTheTwoSteadyStatesOfABistableChannel) {
