@@ -15,7 +15,9 @@
 //      nonlocal rheology beside the local one (A fitted to the training scenes' creeping beds), and
 //      leave-one-scene-out with it over the scenes with a creeping bed;
 //   5. the reference paper's claims one by one, each with its number on the shipped DEM data,
-//      each flow's latest steady state (pipeline/paper_claims.hpp);
+//      each flow's latest steady state (pipeline/paper_claims.hpp); and the steady states of order
+//      and flow of the disordered end case over β from its scene alone, one or two
+//      (pipeline/order_steady_state_scan.hpp);
 //   6. draw the paper's figures and the runs' flow histories into ./granflow-demo;
 //   7. with --report, write every table of 1–5 into a markdown report; with --readme, the summary
 //      of the in-sample and held-out validations, the scene-alone table, the nonlocal table and
@@ -38,6 +40,7 @@
 #include "granflow/io/scene_comparison.hpp"
 #include "granflow/pipeline/leave_one_out.hpp"
 #include "granflow/pipeline/nonlocal_amplitude_fit.hpp"
+#include "granflow/pipeline/order_steady_state_scan.hpp"
 #include "granflow/pipeline/paper_claims.hpp"
 #include "granflow/pipeline/rheology_from_data.hpp"
 #include "granflow/pipeline/shipped_data.hpp"
@@ -407,6 +410,32 @@ class Demo {
     for (const auto& f : figures) std::printf("  %s\n", fs::path(f).filename().c_str());
   }
 
+  // 5b. The steady states of order and flow of the disordered end case (the training scene with
+  // the least wall friction, the steepest of those) across the inclinations where its bulk goes
+  // from ordered to disordered, from its scene alone with the continuum fit's closure.
+  void scan_order_steady_states() {
+    const fitting::RheologyFile& file = continuum_.result.file;
+    if (!file.order_closure || file.order_closure->form != fitting::OrderClosureForm::stress_ratio) return;
+    const io::Profiles* end_case = nullptr;
+    for (const io::Profiles* p : training_) {
+      const auto& c = p->scene.channel;
+      if (!end_case || c.wall_friction < end_case->scene.channel.wall_friction ||
+          (c.wall_friction == end_case->scene.channel.wall_friction &&
+           c.inclination_deg > end_case->scene.channel.inclination_deg))
+        end_case = p;
+    }
+    std::vector<double> betas;
+    for (int i = 0; i <= 20; ++i) betas.push_back(24.0 + 0.1 * i);
+    steady_states_ = pipeline::steady_state_table(pipeline::scan_inclination(end_case->scene, file, betas));
+    char title[256];
+    std::snprintf(title, sizeof title,
+                  "steady states of order and flow from the scene alone: N = %lld, Lx = %g, mu_pw = %g over beta, "
+                  "from the bulk ordered and disordered throughout (continuum fit's closure)",
+                  static_cast<long long>(end_case->scene.particles.count), end_case->scene.channel.length,
+                  end_case->scene.channel.wall_friction);
+    report_.section(title, [&](std::FILE* f) { std::fputs(steady_states_.c_str(), f); });
+  }
+
   // 7. The generated documents: the report of every table, the README's summary block.
   void write_documents(const DemoOptions& options) const {
     if (!options.report_path.empty()) {
@@ -430,6 +459,8 @@ class Demo {
         replace_generated_block(options.readme_path, "scene-alone prediction",
                                 scene_alone_table(leave_one_out_dem_, leave_one_out_closure_, shipped_.steady, flows_));
       replace_generated_block(options.readme_path, "paper claims", pipeline::paper_claims_table(claims_));
+      if (!steady_states_.empty())
+        replace_generated_block(options.readme_path, "order steady states", steady_states_);
       std::printf("summary table: %s\n", options.readme_path.c_str());
     }
   }
@@ -465,6 +496,7 @@ class Demo {
   pipeline::ProfilesFit invariant_, continuum_;
   std::vector<NamedValidation> in_sample_, held_out_rows_, later_rows_;
   std::vector<pipeline::PaperClaim> claims_;
+  std::string steady_states_;  // the markdown table of scan_order_steady_states
   DemoReport report_;
 };
 
@@ -478,6 +510,7 @@ void run_demo(const DemoOptions& options) {
   demo.fit_both_measures();
   demo.validate();
   demo.compare_with_paper();
+  demo.scan_order_steady_states();
   demo.draw_figures(fs::absolute("granflow-demo"));
   demo.write_documents(options);
 }

@@ -8,6 +8,7 @@ add_library(granflow_pipeline
   src/prediction_band.cpp
   src/paper_claims.cpp
   src/leave_one_out.cpp
+  src/order_steady_state_scan.cpp
   src/shipped_data.cpp)
 target_include_directories(granflow_pipeline PUBLIC include)
 target_link_libraries(granflow_pipeline PUBLIC granflow_continuum granflow_fitting granflow_io PRIVATE Ceres::ceres)

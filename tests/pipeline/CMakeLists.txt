@@ -5,3 +5,4 @@ granflow_test(nonlocal_amplitude_fit_test SOURCES nonlocal_amplitude_fit_test.cp
 granflow_test(paper_claims_test SOURCES paper_claims_test.cpp LIBS granflow_pipeline)
 granflow_test(slow_fixed_points_test SOURCES slow_fixed_points_test.cpp LIBS granflow_pipeline)
 granflow_test(same_flow_profiles_test SOURCES same_flow_profiles_test.cpp LIBS granflow_pipeline)
+granflow_test(order_steady_state_scan_test SOURCES order_steady_state_scan_test.cpp LIBS granflow_pipeline)
