@@ -1,7 +1,8 @@
 #pragma once
 // The steady states of the order closure's stress_ratio form and the flow. The coupled state is a
 // fixed point μ_c = G(μ_c) (prediction.cpp), and more order can feed back on less stress ratio
-// (a faster ordered flow slides its walls further), so the fixed point need not be unique. Where
+// (ordered wall layers that flow faster than a disordered middle hand it part of their weight,
+// which raises its stress ratio), so the fixed point need not be unique. Where
 // G is order-preserving, its plain iteration from the lowest stress ratio reaches the most
 // ordered fixed point and from the highest the least ordered one (the solve accelerates the
 // iteration, which could in principle leave a basin; a check that both starts converge to states
