@@ -716,7 +716,7 @@ double starting_stress_ratio(io::OrderStart start, double tan_beta) {
 // The order field of the stress_ratio closure and the flow, solved together (docs/numerics.md
 // "The order field"). The fixed point is μ_c = G(μ_c): G solves the whole prediction with the
 // closure's order field of μ_c and returns the flow's own cell stress ratios. The first pass takes
-// a uniform μ_c (starting_stress_ratio); the later ones iterate G,
+// a uniform μ_c (starting_stress_ratio), or the options' initial map; the later ones iterate G,
 // Anderson-accelerated (anderson_acceleration.hpp), each flow solve warm-started from the last
 // one's state. A pass is the answer when its order field is the closure's field of its own flow,
 //   max |q6(G(μ_c)) − q6(μ_c)| ≤ kOrderTolerance over the cells,
@@ -731,7 +731,9 @@ Prediction predict_with_order_on_the_flow(const io::Scene& scene, const fitting:
   const double tan_beta = std::tan(io::inclination_rad(scene.channel));
   const auto& cs = scene.continuum;
   const Eigen::Index ny = static_cast<Eigen::Index>(cs.ny), nz = static_cast<Eigen::Index>(cs.nz);
-  q6.stress_ratio = StressRatioMap{starting_stress_ratio(cs.order_start, tan_beta), {}, {}, {}};
+  q6.stress_ratio = options.initial_stress_ratio
+                       ? *options.initial_stress_ratio
+                       : StressRatioMap{starting_stress_ratio(cs.order_start, tan_beta), {}, {}, {}};
   SolvedForOrder last = solve_for_order(scene, rheology, q6, options);
   last.prediction.order_passes = 1;
   AndersonAcceleration acceleration(kOrderAccelerationDepth, 1.0);
@@ -770,6 +772,11 @@ Prediction predict_with_order_on_the_flow(const io::Scene& scene, const fitting:
 }
 
 }  // namespace
+
+StressRatioMap stress_ratio_of(const io::Field& field, double tan_beta) {
+  const io::SectionMap& mu = field.maps.at("mu");
+  return {tan_beta, field.y, field.z, as_section_map(stress_ratio_cells(field, tan_beta), mu.rows(), mu.cols())};
+}
 
 Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
                    const PredictionOptions& options) {

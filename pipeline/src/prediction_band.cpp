@@ -181,13 +181,19 @@ PredictionBand prediction_band(const BandInputs& inputs, const continuum::Predic
     double flow_rate = 0.0;
     io::SectionMap vx;
   };
+  // A moved closure's coupled solve starts from the central prediction's stress ratio: on its
+  // steady state (the branch the central one is on, where there are two), a few passes away.
+  continuum::PredictionOptions options;
+  if (inputs.from_closure && central.order_passes > 0)
+    options.initial_stress_ratio =
+        continuum::stress_ratio_of(central.field, std::tan(io::inclination_rad(inputs.scene.channel)));
   auto solve = [&](const Eigen::VectorXd& step) {
     const fitting::RheologyFile m = moved(f, slots, step);
     const io::Scene scene = fitting::continuum_scene(m, inputs.scene);
     ++band.solves;
     Outputs out;
     try {
-      const continuum::Prediction p = continuum::predict(scene, m.rheology, band_q6(inputs, m));
+      const continuum::Prediction p = continuum::predict(scene, m.rheology, band_q6(inputs, m), options);
       out = {true, p.flow_rate, p.field.map("vx")};
     } catch (const Error& e) {
       if (e.kind() != ErrorKind::no_solution && e.kind() != ErrorKind::bad_input) throw;

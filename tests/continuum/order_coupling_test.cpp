@@ -110,6 +110,24 @@ TEST(OrderCoupling, BothStartsFindTheTwoSteadyStatesOfABistableChannel) {
     EXPECT_FALSE(order_steady_states(frictionless_channel(beta), weak_ordered_law(), q6).two) << beta;
 }
 
+// Started from a steady state's own stress ratio (as the prediction band starts its moved
+// solves), the coupled solve is there at once — its second pass confirms it — and stays on that
+// steady state's branch where there are two.
+TEST(OrderCoupling, AStartFromASteadyStatesStressRatioStaysOnItsBranch) {
+  const Q6Source q6 = q6_from_closure(sharp_threshold(), 0.0, "test");
+  const io::Scene scene = frictionless_channel(25.05);
+  const OrderSteadyStates states = order_steady_states(scene, weak_ordered_law(), q6);
+  ASSERT_TRUE(states.two);
+  const double tan_beta = std::tan(io::inclination_rad(scene.channel));
+  for (const Prediction* branch : {&states.from_ordered, &states.from_disordered}) {
+    PredictionOptions options;
+    options.initial_stress_ratio = stress_ratio_of(branch->field, tan_beta);
+    const Prediction again = predict(scene, weak_ordered_law(), q6, options);
+    EXPECT_EQ(again.order_passes, 2);
+    EXPECT_NEAR(again.flow_rate, branch->flow_rate, 1e-4 * branch->flow_rate);
+  }
+}
+
 TEST(OrderCoupling, SteadyStatesNeedTheStressRatioClosure) {
   try {
     order_steady_states(frictionless_channel(22.0), testing::table_one(), uniform_q6(0.5));

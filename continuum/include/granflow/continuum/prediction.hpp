@@ -23,6 +23,7 @@
 // (at most 30 passes, else an Error(no_solution) saying by how much it still moved).
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "granflow/continuum/q6_map.hpp"
@@ -43,7 +44,15 @@ const char* name_of(Reduction reduction);  // "1d", "half_width", "full_width" (
 struct PredictionOptions {
   bool reduce = true;  // solve in 1D or on half the width when the scene allows
   std::function<void(const std::string&)> progress;
+  // The stress_ratio closure's coupled solve: its first order field from this stress ratio instead
+  // of [continuum] order_start — a solved field's (stress_ratio_of), so that a scene with moved
+  // parameters starts on the steady state it was moved from (the prediction band).
+  std::optional<StressRatioMap> initial_stress_ratio;
 };
+
+// A solved field's cell stress ratios /field/mu as the closure's stress ratio map, tan β where a
+// cell carries no stress (P = 0).
+StressRatioMap stress_ratio_of(const io::Field& field, double tan_beta);
 
 struct BreakdownReport {
   int faces = 0;                 // faces past I_floor
