@@ -138,8 +138,7 @@ void run_predict(const PredictOptions& options, const Invocation& invocation) {
   fitting::RheologyFile rheology = fitting::read_rheology_file(options.rheology_path);
   const double mu_pw = particle_scene.channel.wall_friction;
   continuum::Q6Source q6 = q6_source(options.q6, rheology, mu_pw);
-  if (options.order_branches &&
-      !(q6.kind == continuum::Q6Kind::closure && q6.closure.form == fitting::OrderClosureForm::stress_ratio))
+  if (options.order_branches && !continuum::orders_on_the_flow(q6))
     throw Error("predict: --order-branches needs the stress_ratio order closure of the rheology file and no --q6 (q6 is " +
                 q6.source + ")");
   // The wall friction of the continuum's Coulomb law: the rheology file's effective one; the

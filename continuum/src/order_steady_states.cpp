@@ -25,7 +25,7 @@ Prediction predicted_from(io::Scene scene, io::OrderStart start, const fitting::
 }  // namespace
 
 OrderSteadyStates order_steady_states(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6) {
-  if (q6.kind != Q6Kind::closure || q6.closure.form != fitting::OrderClosureForm::stress_ratio)
+  if (!orders_on_the_flow(q6))
     throw Error(scene.source + ": the steady states of order and flow need the stress_ratio order closure (q6 is " +
                     q6.source + ")",
                 ErrorKind::bad_input);

@@ -679,10 +679,6 @@ SolvedForOrder solve_for_order(const io::Scene& scene, const fitting::Rheology& 
   return {std::move(result), std::move(solved)};
 }
 
-bool orders_on_the_flow(const Q6Source& q6) {
-  return q6.kind == Q6Kind::closure && q6.closure.form == fitting::OrderClosureForm::stress_ratio;
-}
-
 // The flow's cell stress ratios /field/mu as cell values, tan β where a cell carries no stress
 // (P = 0).
 Eigen::VectorXd stress_ratio_cells(const io::Field& field, double tan_beta) {

@@ -70,6 +70,10 @@ Q6Source q6_from_closure(const fitting::OrderClosure& closure, double mu_pw, con
   return s;
 }
 
+bool orders_on_the_flow(const Q6Source& q6) {
+  return q6.kind == Q6Kind::closure && q6.closure.form == fitting::OrderClosureForm::stress_ratio;
+}
+
 io::SectionMap q6_on_grid(const Q6Source& q6, const CrossSectionGrid& grid) {
   if (q6.kind == Q6Kind::closure) {
     const StressRatioMap& m = q6.stress_ratio;

@@ -46,6 +46,10 @@ Q6Source q6_from_map(Eigen::VectorXd y, Eigen::VectorXd z, io::SectionMap values
 // The closure at the particle–wall friction mu_pw; `rheology_source` names the file it came from.
 Q6Source q6_from_closure(const fitting::OrderClosure& closure, double mu_pw, const std::string& rheology_source);
 
+// The closure's stress_ratio form: the order field follows the flow's stress ratio, so order and
+// flow are solved together (prediction.hpp).
+bool orders_on_the_flow(const Q6Source& q6);
+
 // q6 at every cell centre of the grid, [ny][nz].
 io::SectionMap q6_on_grid(const Q6Source& q6, const CrossSectionGrid& grid);
 
