@@ -23,6 +23,7 @@
 //      of the in-sample and held-out validations, the scene-alone table, the nonlocal table and
 //      the claims table into the document's generated blocks.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -168,6 +169,36 @@ std::string scene_alone_table(const std::vector<NamedValidation>& with_dem_map,
   md += "\nCalibration of the band: the DEM's flow rate lies within 2σ (the band's σ and the DEM's own set error in "
         "quadrature) on " + std::to_string(within) + " of " + std::to_string(banded) + " held-out scenes.\n";
   return md;
+}
+
+// The README's wall-law table: every steady scene held out of the fit, its flow-rate error with
+// the constant wall ratio and with the lateral stress wall law, with its DEM q6 map and from its
+// scene alone; the last row the mean |error| of each column.
+std::string wall_law_table(const std::vector<NamedValidation>& constant_dem, const std::vector<NamedValidation>& constant_alone,
+                           const std::vector<NamedValidation>& lateral_dem, const std::vector<NamedValidation>& lateral_alone,
+                           const std::vector<const io::Profiles*>& profiles, const std::vector<const io::Profiles*>& flows) {
+  std::string md = "| scene (held out) | DEM q6 map: constant ratio | DEM q6 map: lateral stress | scene alone: constant "
+                   "ratio | scene alone: lateral stress |\n|---|---|---|---|---|\n";
+  const std::array<const std::vector<NamedValidation>*, 4> columns = {&constant_dem, &lateral_dem, &constant_alone,
+                                                                      &lateral_alone};
+  std::array<double, 4> sum{};
+  std::array<int, 4> counted{};
+  for (std::size_t r = 0; r < profiles.size(); ++r) {
+    md += "| " + scene_cell(*profiles[r], flows);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const pipeline::ValidationRun& run = (*columns[c])[r].run;
+      if (!run.failure.empty()) {
+        md += " | no steady state";
+        continue;
+      }
+      md += " | " + table_cell(100 * run.report.flow_rate_rel_error, "%+.1f") + " %";
+      sum[c] += std::abs(run.report.flow_rate_rel_error), ++counted[c];
+    }
+    md += " |\n";
+  }
+  md += "| mean \\|error\\|";
+  for (std::size_t c = 0; c < columns.size(); ++c) md += " | " + table_cell(100 * sum[c] / std::max(counted[c], 1), "%.1f") + " %";
+  return md + " |\n";
 }
 
 // The tail columns: vx at 2, 4, 6 d below the DEM's fixed-bed top, DEM / model ("–" where the
@@ -321,6 +352,7 @@ class Demo {
             leave_one_out_closure_);
     }
     validate_nonlocal(file);
+    compare_wall_laws();
     table("the same with the invariant-measure fit (the paper's mu, used as if it were the closure's)",
           pipeline::validate_each(training_, shipped_.training.paths, invariant_.result.file));
     table("the same with the paper's Table I rheology (mu_w = mu_pw)",
@@ -358,6 +390,30 @@ class Demo {
     table("leave-one-scene-out with the nonlocal rheology: each steady shipped scene with a creeping bed predicted with "
           "the rheology, wall ratio and A fitted to the others, its own q6 map",
           nonlocal_loo_);
+  }
+
+  // The sidewalls with the lateral stress wall law ([continuum] wall_law = "lateral_stress", K*(I)
+  // fitted with the rest): the leave-one-scene-out with the DEM's q6 maps and from the scene alone,
+  // beside the constant ratio's.
+  void compare_wall_laws() {
+    if (leave_one_out_dem_.empty()) return;
+    std::vector<io::Profiles> lateral;
+    for (const io::Profiles* p : shipped_.steady) {
+      lateral.push_back(*p);
+      lateral.back().scene.continuum.wall_law = io::WallLaw::lateral_stress;
+    }
+    std::vector<const io::Profiles*> pointers;
+    for (const io::Profiles& p : lateral) pointers.push_back(&p);
+    const auto with_dem_map = pipeline::leave_one_out(pointers, shipped_.steady_paths, fitting::FrictionMeasure::continuum,
+                                                      settings_);
+    table("leave-one-out with the lateral stress wall law: each steady shipped scene predicted with the rheology, K* "
+          "and sliding fraction fitted to the others, its own q6 map",
+          with_dem_map);
+    const auto scene_alone = pipeline::leave_one_out(pointers, shipped_.steady_paths, fitting::FrictionMeasure::continuum,
+                                                     settings_, {pipeline::OrderSource::closure, false});
+    table("leave-one-scene-out from the scene alone with the lateral stress wall law", scene_alone);
+    wall_laws_ = wall_law_table(leave_one_out_dem_, leave_one_out_closure_, with_dem_map, scene_alone, shipped_.steady,
+                                flows_);
   }
 
   // 5. The paper's claims on the shipped DEM data; the model check on the invariant fit's own bins
@@ -459,6 +515,7 @@ class Demo {
         replace_generated_block(options.readme_path, "scene-alone prediction",
                                 scene_alone_table(leave_one_out_dem_, leave_one_out_closure_, shipped_.steady, flows_));
       replace_generated_block(options.readme_path, "paper claims", pipeline::paper_claims_table(claims_));
+      if (!wall_laws_.empty()) replace_generated_block(options.readme_path, "wall laws", wall_laws_);
       if (!steady_states_.empty())
         replace_generated_block(options.readme_path, "order steady states", steady_states_);
       std::printf("summary table: %s\n", options.readme_path.c_str());
@@ -497,6 +554,7 @@ class Demo {
   std::vector<NamedValidation> in_sample_, held_out_rows_, later_rows_;
   std::vector<pipeline::PaperClaim> claims_;
   std::string steady_states_;  // the markdown table of scan_order_steady_states
+  std::string wall_laws_;      // the markdown table of compare_wall_laws
   DemoReport report_;
 };
 

@@ -42,6 +42,7 @@ struct FitCommandOptions {
   int worst = 5;
   bool no_nonlocal = false;  // skip the nonlocal amplitude
   std::string order_closure = "stress_ratio";
+  std::string lateral_stress_form = "linear_I";
   std::string nonlocal_form = "steady", fluidity_base = "zero_flux";
 };
 
@@ -205,6 +206,11 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   if (!options.fallback.empty()) settings.fallback = read_rheology_file(options.fallback);
   settings.fit_nonlocal_amplitude = !options.no_nonlocal;
   settings.order_closure_form = order_closure_form;
+  try {
+    settings.lateral_stress_form = lateral_stress_form_named(options.lateral_stress_form);
+  } catch (const Error& e) {
+    throw Error(std::string("fit: --lateral-stress-form: ") + e.what(), ErrorKind::bad_input);
+  }
   settings.progress = amplitude_progress();
   const pipeline::RheologyFitResult fit = pipeline::fit_rheology_file(selection, data, settings);
   if (settings.progress && fit.nonlocal_amplitude) std::fprintf(stderr, "\n");
@@ -218,6 +224,20 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
     std::printf("wall friction (continuum measure): mu_w = %.3f ± %.3f times mu_pw, from %zu sliding wall bins "
                 "(%zu with tau_w from the wall contacts, the others extrapolated wall-column stress)\n",
                 w->value, w->standard_error, w->n_bins, w->n_contact_bins);
+  if (const auto& law = fit.file.rheology.lateral_stress_ratio) {
+    const WallFrictionRatio& f = *fit.file.wall_sliding_fraction;
+    const auto se = [&](int i) { return std::sqrt(law->covariance(i, i)); };
+    std::printf("wall law that follows the flow (wall_law = \"lateral_stress\"): tau_w = mu_pw f K* P, f = %.3f ± %.3f "
+                "(%zu wall bins); K* (%s, %zu bulk bins, I %.3g-%.3g, rms %.3f): ",
+                f.value, f.standard_error, f.n_bins, name_of(law->form), law->n_bins, law->I_min, law->I_max, law->rms);
+    if (law->form == LateralStressForm::linear_I)
+      std::printf("%.3f ± %.3f %+.3f ± %.3f I\n", law->k[0], se(0), law->k[1], se(1));
+    else
+      std::printf("disordered %.3f ± %.3f %+.3f ± %.3f I, ordered %.3f ± %.3f %+.3f ± %.3f I\n", law->k[0], se(0),
+                  law->k[1], se(1), law->k[2], se(2), law->k[3], se(3));
+  } else if (!fit.lateral_stress_note.empty()) {
+    std::printf("wall law that follows the flow: not fitted (%s)\n", fit.lateral_stress_note.c_str());
+  }
   print_table({fit.states.begin(), fit.states.end()});
   if (const auto& closure = fit.order_closure) print_order_closure(*closure);
   if (const auto& amplitude = fit.nonlocal_amplitude) print_nonlocal_amplitude(*amplitude);
@@ -283,6 +303,10 @@ void add_fit_command(CLI::App& app, const Invocation& invocation) {
   fit->add_option("--order-closure", o->order_closure,
                   "The order closure's form: stress_ratio (the bulk orders where the flow's stress ratio is low) or "
                   "wall_nucleation (order from the sidewalls only)")
+      ->capture_default_str();
+  fit->add_option("--lateral-stress-form", o->lateral_stress_form,
+                  "The bulk's lateral stress ratio K* = -szz/P the lateral_stress wall law uses: linear_I (one line "
+                  "in I) or linear_I_q6 (a line per state, interpolated in q6)")
       ->capture_default_str();
   fit->callback([o, invocation] { run_fit(*o, invocation); });
 }

@@ -59,6 +59,7 @@ MomentumBalance::MomentumBalance(MomentumBalanceSpec spec) : spec_(std::move(spe
     for (int k = 0; k < g.nz(); ++k) volume_[g.index(j, k)] = g.dy(j) * g.dz(k);
   build_faces();
   set_phi(Eigen::VectorXd::Constant(g.cells(), spec_.cell_laws[0].p.phi_max));
+  set_wall_friction_rows(std::move(spec_.wall_friction_rows));
 }
 
 namespace {
@@ -239,8 +240,17 @@ void MomentumBalance::set_excess_fluidity(const Eigen::VectorXd& excess_cells) {
 }
 
 double MomentumBalance::coulomb_stress(int c, const double* u) const {
-  // τ_w = μw P s_δ(u),  s_δ(u) = u/√(u² + δ²)
-  return spec_.wall_friction * pressure_.at_cells[c] * u[c] / std::sqrt(u[c] * u[c] + delta_ * delta_);
+  // τ_w = μw(y) P s_δ(u),  s_δ(u) = u/√(u² + δ²)
+  return wall_friction(c / spec_.grid.nz()) * pressure_.at_cells[c] * u[c] / std::sqrt(u[c] * u[c] + delta_ * delta_);
+}
+
+void MomentumBalance::set_wall_friction_rows(std::vector<double> rows) {
+  if (!rows.empty() && rows.size() != std::size_t(spec_.grid.ny()))
+    throw Error("continuum: the wall friction needs one value per row", ErrorKind::internal);
+  for (double mu_w : rows)
+    if (!(mu_w >= 0.0) || !std::isfinite(mu_w))
+      throw Error("continuum: a row's wall friction is negative or not finite", ErrorKind::internal);
+  spec_.wall_friction_rows = std::move(rows);
 }
 
 void MomentumBalance::residual(const double* u, double* r) const {
@@ -286,7 +296,7 @@ void MomentumBalance::jacobian(const double* u, const std::function<void(int, in
   auto wall = [&](int c, int j) {
     double q = u[c] * u[c] + delta_ * delta_;
     double ds = delta_ * delta_ / (q * std::sqrt(q));
-    add(c, c, -spec_.wall_friction * pressure_.at_cells[c] * ds * g.dy(j) / volume_[c]);
+    add(c, c, -wall_friction(j) * pressure_.at_cells[c] * ds * g.dy(j) / volume_[c]);
   };
   for (int j = 0; j < g.ny(); ++j) {
     if (spec_.west == SideCondition::coulomb) wall(g.index(j, 0), j);

@@ -181,6 +181,14 @@ double full_width_volume(const MomentumBalance& problem, double full_width) {
 
 // Everything the steady solve works on: the scene's inputs, the height (given, or iterated from the
 // particle count), the full-grid laws at that height, and the reduced problem with its state.
+constexpr double kBulkWallDistance = 2.0;  // d: the lateral stress wall law's bulk cells (as its fit's bins)
+// The lateral stress wall law's rows are settled when no row's μw moves by more than this
+// fraction of the largest between two solves: a hundredth of the law's own relative standard
+// error (its k0 are known to 2–4 %, data/rheology/README.md), and above the rows' scatter from
+// the solves' own tolerance (≈ 2e-5 on the ordered μpw = 0.15 flow).
+constexpr double kWallRowTolerance = 1e-4;
+constexpr int kMaxLaggedSolves = 80;  // re-solves for the lagged height and walls
+
 struct SteadySolve {
   const io::Scene& scene;
   const fitting::Rheology& rheology;
@@ -195,6 +203,53 @@ struct SteadySolve {
   Eigen::VectorXd u, phi;
   Eigen::VectorXd fluidity;  // the nonlocal rheology's g on the reduced grid (empty: local)
   Eigen::VectorXd excess_fluidity;  // its Δ = g − g_loc, which the flow was solved with
+  std::vector<double> wall_rows;    // the lateral stress wall law's μw per row (empty: the constant μw)
+
+  // The walls follow the bulk's lateral stress: [continuum] wall_law = "lateral_stress" on Coulomb walls.
+  bool follows_lateral_stress() const {
+    return scene.continuum.wall_law == io::WallLaw::lateral_stress && reduced.is_coulomb(reduced.spec().east);
+  }
+  // μw(y_j) = μw ⟨K*(I_c, q6)⟩_j: the scene's μw (μpw f) times the lateral stress ratio averaged over
+  // the row's bulk cells — those at least 2 d from both sidewalls, else the column nearest the
+  // centre line — at the cell inertial numbers I_c of the state u (fitting/lateral_stress_ratio.hpp).
+  std::vector<double> lateral_wall_friction() const {
+    const auto& g = reduced.grid();
+    const fitting::LateralStressRatio& law = *rheology.lateral_stress_ratio;
+    const Eigen::VectorXd I = reduced.cell_mean(u.data(), &FaceFlux::I);
+    std::vector<int> bulk;
+    double nearest = HUGE_VAL;
+    for (int k = 0; k < g.nz(); ++k) nearest = std::min(nearest, std::abs(g.z[k]));
+    for (int k = 0; k < g.nz(); ++k)
+      if (0.5 * p.width - std::abs(g.z[k]) >= kBulkWallDistance * p.d) bulk.push_back(k);
+    if (bulk.empty())
+      for (int k = 0; k < g.nz(); ++k)
+        if (std::abs(g.z[k]) == nearest) bulk.push_back(k);
+    std::vector<double> rows(std::size_t(g.ny()));
+    for (int j = 0; j < g.ny(); ++j) {
+      double sum = 0.0;
+      for (int k : bulk) {
+        const int c = g.index(j, k);
+        sum += law.at(I[c], rheology.order_weight(reduced.spec().cell_laws[c].p.q6));
+      }
+      rows[std::size_t(j)] = std::max(0.0, p.mu_w * sum / double(bulk.size()));
+    }
+    return rows;
+  }
+  // The rows at the current state, taken only where they moved by more than kWallRowTolerance
+  // (so that the rows, once settled, stay fixed while H settles); returns that change,
+  // max_j |Δμw_j| / max_j μw_j (0 without the law).
+  double update_wall_rows() {
+    if (!follows_lateral_stress()) return 0.0;
+    std::vector<double> rows = lateral_wall_friction();
+    double change = 0.0, largest = 0.0;
+    for (std::size_t j = 0; j < rows.size(); ++j) {
+      largest = std::max(largest, rows[j]);
+      change = std::max(change, wall_rows.empty() ? HUGE_VAL : std::abs(rows[j] - wall_rows[j]));
+    }
+    change = largest > 0.0 ? change / largest : 0.0;
+    if (change > kWallRowTolerance || wall_rows.empty()) wall_rows = std::move(rows);
+    return change;
+  }
 
   // H ← H V_particles / (Lx ∫∫ φ): the height the particle count fills at the current φ.
   double height_for_mass() const { return H * particle_volume / (p.length * full_width_volume(reduced, p.width)); }
@@ -205,6 +260,7 @@ struct SteadySolve {
     section = section_laws(scene, p, rheology, q6, H);
     reduced = build_reduced(reduction, p, scene, H, section.laws);
     reduced.set_phi(phi_kept);
+    reduced.set_wall_friction_rows(wall_rows);
   }
 };
 
@@ -247,6 +303,7 @@ struct WarmStart {
   Eigen::VectorXd u, phi;
   double epsilon = 0.0, flow_rate_change = 0.0;
   std::string regularisation_limited_by;
+  std::vector<double> wall_rows;  // the lateral stress wall law's μw per row (empty: the constant μw)
 };
 
 // The first level of the steady flow. Cold: the continuation of the regularisation from the
@@ -280,23 +337,41 @@ ContinuationResult solve_first_level(SteadySolve& s, const ContinuationOptions& 
   return cr;
 }
 
-// The steady flow: the first level (solve_first_level), then the mass balance for H
-// (next_height), each new height re-solved at the final ε — by Newton from the last height's
-// state, or where Newton cannot follow, by the continuation again from that state.
+// The steady flow: the first level (solve_first_level), then the lagged conditions — the mass
+// balance for H (next_height) and, under the lateral stress wall law, each row's μw from the
+// solved state (SteadySolve::update_wall_rows) — each change re-solved at the final ε, by Newton
+// from the last state, or where Newton cannot follow, by the continuation again from that state.
+// The walls' rows start from the warm start's, else from the Bagnold guess's I.
 ContinuationResult solve_flowing(SteadySolve& s, const ContinuationOptions& copt, const WarmStart* warm) {
+  if (s.follows_lateral_stress()) {
+    if (warm && warm->wall_rows.size() == std::size_t(s.reduced.grid().ny())) s.wall_rows = warm->wall_rows;
+    else s.update_wall_rows();
+    s.reduced.set_wall_friction_rows(s.wall_rows);
+  }
   std::unique_ptr<KinsolSteadySolver> newton;
   ContinuationResult cr = solve_first_level(s, copt, warm, newton);
   double H_prev = 0.0, F_prev = 0.0;
-  for (int iteration = 0; s.height_from_count; ++iteration) {
-    const double F = s.height_for_mass();
-    if (std::abs(F - s.H) <= 1e-12 * s.H) break;
-    if (iteration == 50)
-      throw Error("no steady state found: the height from the particle count did not settle", ErrorKind::no_solution);
-    const double H_new = next_height(s.H, F, H_prev, F_prev, iteration > 0);
-    H_prev = s.H, F_prev = F;
+  bool have_prev = false;
+  for (int iteration = 0;; ++iteration) {
+    const double F = s.height_from_count ? s.height_for_mass() : s.H;
+    const bool height_settled = std::abs(F - s.H) <= 1e-12 * s.H;
+    const double wall_change = s.update_wall_rows();
+    if (height_settled && wall_change <= kWallRowTolerance) break;
+    if (iteration == kMaxLaggedSolves)
+      throw Error(height_settled ? "no steady state found: the walls' lateral stress did not settle"
+                                 : "no steady state found: the height from the particle count did not settle",
+                  ErrorKind::no_solution);
     Eigen::VectorXd phi_kept = s.reduced.phi();
-    s.u *= std::pow(H_new / s.H, 1.5);  // the Bagnold scaling of the velocity with depth
-    s.rebuild_at(H_new, phi_kept);
+    const bool walls_moved = wall_change > kWallRowTolerance;
+    if (walls_moved) have_prev = false;  // the secant's last point belongs to other walls
+    if (height_settled) {
+      s.reduced.set_wall_friction_rows(s.wall_rows);
+    } else {
+      const double H_new = next_height(s.H, F, H_prev, F_prev, have_prev);
+      H_prev = s.H, F_prev = F, have_prev = true;
+      s.u *= std::pow(H_new / s.H, 1.5);  // the Bagnold scaling of the velocity with depth
+      s.rebuild_at(H_new, phi_kept);
+    }
     s.reduced.set_regularisation(cr.epsilon, cr.epsilon * s.p.d);
     const Eigen::VectorXd u_start = s.u;
     try {
@@ -343,6 +418,7 @@ FullSection on_full_grid(const SteadySolve& s) {
   FullSection full{u_full, phi_full, g_full, MomentumBalance(spec_for(s.p, s.section.grid, s.p.wall, s.p.wall, s.section.laws))};
   full.problem.set_phi(phi_full);
   full.problem.set_excess_fluidity(excess_full);
+  full.problem.set_wall_friction_rows(s.wall_rows);
   full.problem.set_regularisation(std::max(solved.epsilon(), 1e-300), std::max(solved.slip_delta(), 1e-300));
   return full;
 }
@@ -537,6 +613,7 @@ void write_field(const SteadySolve& s, const FullSection& full, const CellDiagno
   notes["q6_source"] = s.q6.kind == Q6Kind::closure ? "closure" : s.q6.source;
   if (s.q6.kind == Q6Kind::closure) notes["q6_closure"] = s.q6.source;
   notes["height_source"] = s.height_from_count ? "particle count (mass balance)" : "[continuum] height";
+  notes["wall_law"] = io::name_of(s.scene.continuum.wall_law);
   notes["flow_rate_definition"] = "integral of phi * vx over the cross-section";
 }
 
@@ -559,6 +636,10 @@ LocalSteadyState solve_local(const io::Scene& scene, const fitting::Rheology& rh
   const double H = warm ? warm->H : initial_height(scene, rheology, particle_volume);
   SectionLaws section = section_laws(scene, p, rheology, q6, H);
   require_steady_state_possible(p, section);
+  if (cs.wall_law == io::WallLaw::lateral_stress && !rheology.lateral_stress_ratio)
+    throw Error(scene.source + ": [continuum] wall_law = \"lateral_stress\" needs a rheology with the lateral stress "
+                "ratio (the rheology file's wall_lateral_stress section)",
+                ErrorKind::bad_input);
 
   // Set up: the problem the scene needs (1D, half or full width) and the Bagnold guess; a warm
   // start only where it was solved on the same reduced problem.
@@ -671,7 +752,7 @@ SolvedForOrder solve_for_order(const io::Scene& scene, const fitting::Rheology& 
     solved = WarmStart{local.s.reduction,    local.s.H,
                        local.s.u,            local.s.reduced.phi(),
                        result.regularisation, result.regularisation_flow_rate_change,
-                       result.regularisation_limited_by};
+                       result.regularisation_limited_by, local.s.wall_rows};
   if (scene.continuum.rheology == io::RheologyModel::nonlocal)
     relax_to_nonlocal(local.s, scene.continuum.nonlocal_amplitude.value_or(fitting::kGlassBeadAmplitude), local.copt,
                       result);

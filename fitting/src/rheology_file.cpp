@@ -246,6 +246,77 @@ json write_nonlocal_amplitude(const NonlocalAmplitude& a) {
           {"scenes", a.scenes}};
 }
 
+// "wall_lateral_stress": the lateral stress ratio's four parameters and their covariance, the I
+// range it was fitted on, and the wall's sliding fraction (fitting/lateral_stress_ratio.hpp,
+// wall_friction.hpp).
+void read_wall_lateral_stress(const json& root, const Reader& r, RheologyFile& file) {
+  const std::string key = "wall_lateral_stress";
+  const json& c = r.object(root, "wall_lateral_stress", key);
+  LateralStressRatio law;
+  if (c.contains("form")) {
+    try {
+      law.form = lateral_stress_form_named(r.string(c["form"], key + ".form"));
+    } catch (const Error& e) {
+      r.fail(key + ".form", e.what());
+    }
+  }
+  for (std::size_t k = 0; k < 4; ++k) {
+    const char* name = kLateralStressParameters[k];
+    if (!c.contains(name)) r.fail(key + "." + name, "is missing");
+    law.k[k] = r.number(c[name], key + "." + name);
+  }
+  if (!c.contains("I_range") || !c["I_range"].is_array() || c["I_range"].size() != 2)
+    r.fail(key + ".I_range", "must be [I_min, I_max]");
+  law.I_min = r.number(c["I_range"][0], key + ".I_range");
+  law.I_max = r.number(c["I_range"][1], key + ".I_range");
+  if (!(law.I_min >= 0.0 && law.I_max >= law.I_min)) r.fail(key + ".I_range", "must have 0 <= I_min <= I_max");
+  law.covariance.setConstant(NAN);
+  if (c.contains("covariance")) {
+    const json& m = c["covariance"];
+    if (!m.is_array() || m.size() != 4) r.fail(key + ".covariance", "must be a 4 x 4 array");
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (!m[i].is_array() || m[i].size() != 4) r.fail(key + ".covariance", "must be a 4 x 4 array");
+      for (std::size_t j = 0; j < 4; ++j)
+        law.covariance(Eigen::Index(i), Eigen::Index(j)) = r.number_or_null(m[i][j], key + ".covariance");
+    }
+  }
+  if (c.contains("n_points")) law.n_bins = std::size_t(r.count(c["n_points"], key + ".n_points"));
+  if (c.contains("rms")) law.rms = r.number(c["rms"], key + ".rms");
+  const json& f = r.object(c, "sliding_fraction", key + ".sliding_fraction");
+  WallFrictionRatio fraction;
+  if (!f.contains("value")) r.fail(key + ".sliding_fraction.value", "is missing");
+  fraction.value = r.number(f["value"], key + ".sliding_fraction.value");
+  if (!(fraction.value > 0.0)) r.fail(key + ".sliding_fraction.value", "must be positive");
+  if (f.contains("stderr")) fraction.standard_error = r.number_or_null(f["stderr"], key + ".sliding_fraction.stderr");
+  if (f.contains("n_points")) fraction.n_bins = std::size_t(r.count(f["n_points"], key + ".sliding_fraction.n_points"));
+  if (f.contains("n_contact_points"))
+    fraction.n_contact_bins = std::size_t(r.count(f["n_contact_points"], key + ".sliding_fraction.n_contact_points"));
+  file.rheology.lateral_stress_ratio = law;
+  file.wall_sliding_fraction = fraction;
+}
+
+json write_wall_lateral_stress(const LateralStressRatio& law, const WallFrictionRatio& fraction) {
+  auto number_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  json c;
+  c["form"] = name_of(law.form);
+  json covariance = json::array();
+  for (std::size_t i = 0; i < 4; ++i) {
+    c[kLateralStressParameters[i]] = law.k[i];
+    json row = json::array();
+    for (std::size_t j = 0; j < 4; ++j) row.push_back(number_or_null(law.covariance(Eigen::Index(i), Eigen::Index(j))));
+    covariance.push_back(row);
+  }
+  c["covariance"] = covariance;
+  c["I_range"] = {law.I_min, law.I_max};
+  c["n_points"] = law.n_bins;
+  c["rms"] = law.rms;
+  c["sliding_fraction"] = {{"value", fraction.value},
+                           {"stderr", number_or_null(fraction.standard_error)},
+                           {"n_points", fraction.n_bins},
+                           {"n_contact_points", fraction.n_contact_bins}};
+  return c;
+}
+
 }  // namespace
 
 RheologyFile parse_rheology(const std::string& json_text, const std::string& source) {
@@ -289,16 +360,25 @@ RheologyFile parse_rheology(const std::string& json_text, const std::string& sou
   }
   if (root.contains("order_closure")) read_order_closure(root, r, file);
   if (root.contains("nonlocal")) read_nonlocal_amplitude(root, r, file);
+  if (root.contains("wall_lateral_stress")) read_wall_lateral_stress(root, r, file);
   return file;
 }
 
-double continuum_wall_friction(const RheologyFile& file, double mu_pw) {
+double continuum_wall_friction(const RheologyFile& file, double mu_pw, io::WallLaw law) {
+  if (law == io::WallLaw::lateral_stress) {
+    if (!file.rheology.lateral_stress_ratio || !file.wall_sliding_fraction)
+      throw Error(file.source + ": has no wall_lateral_stress section, which [continuum] wall_law = \"lateral_stress\" "
+                  "needs (refit with granflow fit in the continuum measure, or use wall_law = \"constant_ratio\")",
+                  ErrorKind::bad_input);
+    return file.wall_sliding_fraction->value * mu_pw;
+  }
   return file.wall_friction_ratio ? file.wall_friction_ratio->value * mu_pw : mu_pw;
 }
 
 io::Scene continuum_scene(const RheologyFile& file, const io::Scene& particle_scene) {
   io::Scene scene = particle_scene;
-  scene.channel.wall_friction = continuum_wall_friction(file, particle_scene.channel.wall_friction);
+  scene.channel.wall_friction =
+      continuum_wall_friction(file, particle_scene.channel.wall_friction, particle_scene.continuum.wall_law);
   const io::ContinuumSpec& cs = particle_scene.continuum;
   if (cs.nonlocal_amplitude || !file.nonlocal_amplitude) return scene;
   const NonlocalAmplitude& a = *file.nonlocal_amplitude;
@@ -330,6 +410,8 @@ std::string rheology_to_json(const RheologyFile& file) {
   }
   if (file.order_closure) root["order_closure"] = write_order_closure(*file.order_closure, file.order_closure_fit);
   if (file.nonlocal_amplitude) root["nonlocal"] = write_nonlocal_amplitude(*file.nonlocal_amplitude);
+  if (file.rheology.lateral_stress_ratio && file.wall_sliding_fraction)
+    root["wall_lateral_stress"] = write_wall_lateral_stress(*file.rheology.lateral_stress_ratio, *file.wall_sliding_fraction);
   return root.dump(2) + "\n";
 }
 

@@ -47,6 +47,8 @@ constexpr Spelling<NonlocalSolver> kNonlocalSolvers[] = {{NonlocalSolver::fixed_
                                                          {NonlocalSolver::newton, "newton"}};
 constexpr Spelling<OrderStart> kOrderStarts[] = {
     {OrderStart::flow, "flow"}, {OrderStart::ordered, "ordered"}, {OrderStart::disordered, "disordered"}};
+constexpr Spelling<WallLaw> kWallLaws[] = {{WallLaw::constant_ratio, "constant_ratio"},
+                                           {WallLaw::lateral_stress, "lateral_stress"}};
 
 template <class Choice>
 std::span<const Spelling<Choice>> spellings();
@@ -68,6 +70,8 @@ template <>
 std::span<const Spelling<NonlocalSolver>> spellings() { return kNonlocalSolvers; }
 template <>
 std::span<const Spelling<OrderStart>> spellings() { return kOrderStarts; }
+template <>
+std::span<const Spelling<WallLaw>> spellings() { return kWallLaws; }
 
 template <class Choice>
 const char* spelling_of(Choice value) {
@@ -174,6 +178,7 @@ void for_each_key(Scene& s, Visitor&& v) {
   v.choice("continuum", "fluidity_base", n.fluidity_base);
   v.choice("continuum", "nonlocal_solver", n.nonlocal_solver);
   v.choice("continuum", "order_start", n.order_start);
+  v.choice("continuum", "wall_law", n.wall_law);
 }
 
 // Reads each key from a parsed TOML table, checking type and range.
@@ -382,6 +387,7 @@ const char* name_of(NonlocalForm value) { return spelling_of(value); }
 const char* name_of(FluidityBase value) { return spelling_of(value); }
 const char* name_of(NonlocalSolver value) { return spelling_of(value); }
 const char* name_of(OrderStart value) { return spelling_of(value); }
+const char* name_of(WallLaw value) { return spelling_of(value); }
 
 template <class Choice>
 Choice choice_named(const std::string& name) {
@@ -398,6 +404,7 @@ template NonlocalForm choice_named<NonlocalForm>(const std::string&);
 template FluidityBase choice_named<FluidityBase>(const std::string&);
 template NonlocalSolver choice_named<NonlocalSolver>(const std::string&);
 template OrderStart choice_named<OrderStart>(const std::string&);
+template WallLaw choice_named<WallLaw>(const std::string&);
 
 double inclination_rad(const ChannelSpec& channel) {
   return channel.inclination_deg * 3.14159265358979323846 / 180.0;

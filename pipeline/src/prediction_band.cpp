@@ -12,12 +12,14 @@
 namespace granflow::pipeline {
 namespace {
 
-enum class Group { disordered, ordered, wall_ratio, closure, nonlocal_amplitude };
+enum class Group { disordered, ordered, wall_ratio, lateral_stress, sliding_fraction, closure, nonlocal_amplitude };
 
 // One parameter of θ: where it lives in the rheology file, and its standard error.
 struct Slot {
   Group group;
-  int index = 0;           // kParameters index (states), closure parameter index, 0 (wall ratio, A)
+  // kParameters index (states), closure parameter index, k index (lateral stress; with linear_I
+  // 0 and 1 move both states' k0 or k1), 0 (wall ratio, sliding fraction, A)
+  int index = 0;
   bool shared = false;     // a rheology parameter both states share
   double standard_error = 0.0;
 };
@@ -66,9 +68,18 @@ std::vector<Slot> slots_of(const BandInputs& in) {
       slots.push_back({g, int(i), shared, se->second});
     }
   }
-  if (f.wall_friction_ratio && std::isfinite(f.wall_friction_ratio->standard_error) &&
-      f.wall_friction_ratio->standard_error > 0.0)
+  const auto has_error = [](double se) { return std::isfinite(se) && se > 0.0; };
+  if (in.scene.continuum.wall_law == io::WallLaw::lateral_stress && f.rheology.lateral_stress_ratio && f.wall_sliding_fraction) {
+    const fitting::LateralStressRatio& law = *f.rheology.lateral_stress_ratio;
+    const int n = law.form == fitting::LateralStressForm::linear_I ? 2 : 4;
+    for (int i = 0; i < n; ++i)
+      if (has_error(std::sqrt(law.covariance(i, i))))
+        slots.push_back({Group::lateral_stress, i, false, std::sqrt(law.covariance(i, i))});
+    if (has_error(f.wall_sliding_fraction->standard_error))
+      slots.push_back({Group::sliding_fraction, 0, false, f.wall_sliding_fraction->standard_error});
+  } else if (f.wall_friction_ratio && has_error(f.wall_friction_ratio->standard_error)) {
     slots.push_back({Group::wall_ratio, 0, false, f.wall_friction_ratio->standard_error});
+  }
   if (in.from_closure && f.order_closure)
     for (int i = 0; i < int(f.order_closure->parameter_count()); ++i) {
       const double se = f.order_closure_fit.standard_error[std::size_t(i)];
@@ -99,7 +110,9 @@ double covariance(const fitting::RheologyFile& f, const Slot& a, const Slot& b) 
     const double c = f.order_closure_fit.covariance[std::size_t(a.index)][std::size_t(b.index)];
     return std::isfinite(c) ? c : 0.0;
   }
-  return a.group == b.group ? ss : 0.0;  // the wall ratio, A, with themselves; groups are uncorrelated
+  if (a.group == Group::lateral_stress && b.group == Group::lateral_stress)
+    return f.rheology.lateral_stress_ratio->covariance(a.index, b.index);
+  return a.group == b.group ? ss : 0.0;  // the wall ratio, f, A, with themselves; groups are uncorrelated
 }
 
 // The rheology file with θ moved by `step` (one entry per slot).
@@ -114,6 +127,12 @@ fitting::RheologyFile moved(const fitting::RheologyFile& f, const std::vector<Sl
       if (slot.group == Group::ordered || slot.shared) rheology_slot(m.rheology.ordered, p) += d;
     } else if (slot.group == Group::wall_ratio) {
       m.wall_friction_ratio->value += d;
+    } else if (slot.group == Group::sliding_fraction) {
+      m.wall_sliding_fraction->value += d;
+    } else if (slot.group == Group::lateral_stress) {
+      fitting::LateralStressRatio& law = *m.rheology.lateral_stress_ratio;
+      law.k[std::size_t(slot.index)] += d;
+      if (law.form == fitting::LateralStressForm::linear_I) law.k[std::size_t(slot.index) + 2] += d;
     } else if (slot.group == Group::nonlocal_amplitude) {
       m.nonlocal_amplitude->value += d;
     } else {

@@ -57,6 +57,24 @@ std::optional<OrderClosureFit> order_closure_of(const TrainingData& data, fittin
   return fit_order_closure(profiles, data.steady_sources, form);
 }
 
+// Step 6, the wall law that follows the flow: K*(I, q6) at the fitted states' q̄6, and the
+// sliding fraction of the wall bins.
+void add_wall_lateral_stress(const TrainingData& data, fitting::LateralStressForm form, RheologyFitResult& result) {
+  if (data.wall.wall_stress.empty()) {
+    result.lateral_stress_note = "no sliding wall bins (no profile with wall_friction >= 0.01) for the sliding fraction";
+    return;
+  }
+  fitting::Rheology& rheology = result.file.rheology;
+  try {
+    rheology.lateral_stress_ratio =
+        fitting::fit_lateral_stress_ratio(data.lateral_stress, rheology.disordered.q6, rheology.ordered.q6, form);
+  } catch (const Error& e) {
+    result.lateral_stress_note = e.what();
+    return;
+  }
+  result.file.wall_sliding_fraction = fitting::wall_sliding_fraction(data.wall);
+}
+
 }  // namespace
 
 TrainingData read_training_data(const std::vector<std::string>& paths, fitting::FrictionMeasure measure) {
@@ -77,7 +95,10 @@ TrainingData read_training_data(const std::vector<std::string>& paths, fitting::
 void add_profiles(TrainingData& data, const io::Profiles& profiles, const std::string& source) {
   fitting::FitData more = fitting::profile_bins(profiles, source, data.measure);
   data.bins.insert(data.bins.end(), more.begin(), more.end());
-  if (data.measure == fitting::FrictionMeasure::continuum) data.wall.add(profiles, source);
+  if (data.measure == fitting::FrictionMeasure::continuum) {
+    data.wall.add(profiles, source);
+    data.lateral_stress.add(profiles, source);
+  }
   keep_if_steady(data, profiles, source);
 }
 
@@ -107,6 +128,7 @@ RheologyFitResult fit_rheology_file(const fitting::BinSelection& selection, cons
   if (!data.wall.wall_stress.empty()) result.file.wall_friction_ratio = fitting::wall_friction_ratio(data.wall);
   if (!(result.file.rheology.ordered.q6 > result.file.rheology.disordered.q6))
     throw Error("fit: the ordered bins' mean q6 does not exceed the disordered bins' (check the thresholds)");
+  if (data.measure == fitting::FrictionMeasure::continuum) add_wall_lateral_stress(data, settings.lateral_stress_form, result);
   result.order_closure = order_closure_of(data, settings.order_closure_form);
   if (result.order_closure) {
     result.file.order_closure = result.order_closure->closure;

@@ -17,3 +17,4 @@ granflow_test(parameter_covariance_test SOURCES parameter_covariance_test.cpp LI
 target_include_directories(parameter_covariance_test PRIVATE ${CMAKE_SOURCE_DIR}/fitting/src)
 granflow_test(pooled_variance_test SOURCES pooled_variance_test.cpp LIBS granflow_fitting)
 target_include_directories(pooled_variance_test PRIVATE ${CMAKE_SOURCE_DIR}/fitting/src)
+granflow_test(lateral_stress_ratio_test SOURCES lateral_stress_ratio_test.cpp LIBS granflow_fitting)

@@ -7,6 +7,9 @@
 
 #include <cmath>
 
+#include "granflow/fitting/rheology_file.hpp"
+#include "granflow/io/error.hpp"
+
 namespace granflow::fitting {
 namespace {
 
@@ -64,6 +67,65 @@ TEST(WallFriction, TheWallContactsTractionsComeFirst) {
   EXPECT_NEAR(r.value, 0.8, 1e-12);
   // per-bin ratios 0.7 and 0.9, 14 each: standard deviation 0.1 · √(28/27), over √28
   EXPECT_NEAR(r.standard_error, 0.1 * std::sqrt(28.0 / 27.0) / std::sqrt(28.0), 1e-12);
+}
+
+// The sliding fraction f = Σ|τw| / Σ μpw σw: with σzz = −K P_h in the wall columns (K = 0.9)
+// and τw = 0.85 μpw P_h, f = 0.85/0.9; without σzz no bin has a σw, and f is not measured.
+TEST(WallFriction, SlidingFractionOnTheWallsNormalStress) {
+  io::Profiles p = walled_profile(0.2);
+  const double weight = io::kParticleDensity * std::cos(io::inclination_rad(p.scene.channel));
+  io::SectionMap szz(p.ny(), p.nz());
+  for (Eigen::Index i = 0; i < Eigen::Index(p.ny()); ++i) szz.row(i).setConstant(-0.9 * weight * kPhi * (kH - p.y[i]));
+  WallBins without;
+  without.add(p, "walled.h5");
+  EXPECT_EQ(wall_sliding_fraction(without).n_bins, 0u);
+  p.mean["stress_zz"] = szz;
+  WallBins bins;
+  bins.add(p, "walled.h5");
+  const WallFrictionRatio f = wall_sliding_fraction(bins);
+  EXPECT_EQ(f.n_bins, 28u);
+  EXPECT_NEAR(f.value, kRatio / 0.9, 1e-12);
+  // c_w is unchanged by the normal stress
+  EXPECT_NEAR(wall_friction_ratio(bins).value, kRatio, 1e-12);
+}
+
+// The rheology file's wall_lateral_stress section: written and read back, and what it is checked for.
+TEST(WallFriction, LateralStressSectionRoundTrips) {
+  RheologyFile file;
+  file.rheology.disordered = {0.08, 0.33, 0.75, 0.44, 0.59, 0.2, 1.1};
+  file.rheology.ordered = {0.96, 0.2, 0.6, 0.4, 0.62, 0.1, 1.2};
+  LateralStressRatio law;
+  law.k = {0.82, -0.11, 1.14, -0.97};
+  law.covariance = Eigen::Matrix4d::Identity() * 1e-4;
+  law.I_min = 0.05, law.I_max = 0.7, law.n_bins = 300, law.rms = 0.03;
+  file.rheology.lateral_stress_ratio = law;
+  WallFrictionRatio f;
+  f.value = 0.97, f.standard_error = 0.01, f.n_bins = 32;
+  file.wall_sliding_fraction = f;
+  const std::string text = rheology_to_json(file);
+  const RheologyFile back = parse_rheology(text, "back.json");
+  ASSERT_TRUE(back.rheology.lateral_stress_ratio && back.wall_sliding_fraction);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(back.rheology.lateral_stress_ratio->k[k], law.k[k]);
+  EXPECT_EQ(back.rheology.lateral_stress_ratio->covariance, law.covariance);
+  EXPECT_EQ(back.rheology.lateral_stress_ratio->I_max, 0.7);
+  EXPECT_EQ(back.wall_sliding_fraction->value, 0.97);
+  // The wall friction each law gives the continuum, and the refusal without the section.
+  io::Scene scene = io::parse_scene("[channel]\nwall_friction = 0.2\n[continuum]\nwall_law = \"lateral_stress\"\n");
+  EXPECT_DOUBLE_EQ(continuum_scene(back, scene).channel.wall_friction, 0.97 * 0.2);
+  RheologyFile older = back;
+  older.rheology.lateral_stress_ratio.reset();
+  older.wall_sliding_fraction.reset();
+  older.source = "older.json";
+  EXPECT_THROW(continuum_scene(older, scene), Error);
+  // A section without its sliding fraction, or with a reversed I range, is refused naming the key.
+  std::string no_fraction = text;
+  no_fraction.replace(no_fraction.find("\"sliding_fraction\""), 18, "\"sliding_fractio\"");
+  try {
+    parse_rheology(no_fraction, "cut.json");
+    FAIL() << "a section without sliding_fraction was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("wall_lateral_stress.sliding_fraction"), std::string::npos) << e.what();
+  }
 }
 
 TEST(WallFriction, FrictionlessWallsAddNothing) {

@@ -165,6 +165,16 @@ TEST(Scene, OrderStart) {
               HasSubstr("continuum.order_start"));
 }
 
+TEST(Scene, WallLaw) {
+  EXPECT_EQ(parse_scene("", "s.toml").continuum.wall_law, WallLaw::constant_ratio);
+  EXPECT_EQ(parse_scene("[continuum]\nwall_law = \"lateral_stress\"\n", "s.toml").continuum.wall_law,
+            WallLaw::lateral_stress);
+  EXPECT_THAT(error_of("[continuum]\nwall_law = \"slip\"\n"), HasSubstr("continuum.wall_law"));
+  // It survives the scene's own TOML
+  const Scene s = parse_scene("[continuum]\nwall_law = \"lateral_stress\"\n", "s.toml");
+  EXPECT_EQ(parse_scene(scene_to_toml(s), "back.toml").continuum.wall_law, WallLaw::lateral_stress);
+}
+
 TEST(Scene, WrongTypeIsNamed) {
   EXPECT_EQ(error_of("[channel]\nwidth = \"ten\"\n"), "s.toml: channel.width must be a number, got a string");
   EXPECT_EQ(error_of("[particles]\ncount = 10.5\n"), "s.toml: particles.count must be an integer, got a float");

@@ -64,6 +64,9 @@ struct MomentumBalanceSpec {
   CrossSectionGrid grid;
   SideCondition west = SideCondition::coulomb, east = SideCondition::coulomb;  // z_min, z_max
   double wall_friction = 0.0;  // μw
+  // μw of each row j, where it varies with height (the lateral stress wall law: μpw f K*(y_j));
+  // empty: wall_friction on every row.
+  std::vector<double> wall_friction_rows;
   double g_sin = 0.0, g_cos = 1.0;
   double rho_p = 1.0, d = 1.0;
   std::vector<LocalRheology> cell_laws;  // one per cell
@@ -104,6 +107,11 @@ class MomentumBalance {
   double face_pressure(std::size_t face) const { return face_pressures_[face]; }
   // The wall shear stress on cell c at a Coulomb wall (μw P s_δ(u_c), opposing u).
   double coulomb_stress(int c, const double* u) const;
+  // μw of row j, and a new μw per row (ny values, each ≥ 0; the problem keeps its address).
+  double wall_friction(int j) const {
+    return spec_.wall_friction_rows.empty() ? spec_.wall_friction : spec_.wall_friction_rows[std::size_t(j)];
+  }
+  void set_wall_friction_rows(std::vector<double> rows);
   bool is_coulomb(SideCondition s) const { return s == SideCondition::coulomb; }
 
   // The mean of a face quantity over each cell's y-faces that carry a gradient (the base and the

@@ -3,6 +3,9 @@
 // Pouliquen 2006; Mandal & Khakhar, Table I). Templated on the scalar types; the fit's residuals
 // (fitting/src/law_residuals.hpp) restate the laws with their derivatives, tested equal to these.
 #include <cmath>
+#include <optional>
+
+#include "granflow/fitting/lateral_stress_ratio.hpp"
 
 namespace granflow::fitting {
 
@@ -45,6 +48,9 @@ inline double inertial_number_for_friction(double mu, const RheologyParameters& 
 struct Rheology {
   RheologyParameters disordered;
   RheologyParameters ordered;
+  // The bulk's lateral stress ratio K*(I, q6) = −σzz/P, interpolated with the same weight; absent
+  // in files fitted before it (the sidewalls then use the constant ratio).
+  std::optional<LateralStressRatio> lateral_stress_ratio;
 
   // The interpolation weight w(q6) = (q6 − q̄6,dis)/(q̄6,ord − q̄6,dis); not clamped, so q6 outside
   // [q̄6,dis, q̄6,ord] extrapolates linearly as the paper's model does.

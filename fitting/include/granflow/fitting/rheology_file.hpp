@@ -15,7 +15,10 @@
 // covariance [[...]], n_points, rms, scenes} (order_closure.hpp): with it, `predict` without a q6
 // map predicts the order field. Optional "nonlocal": {amplitude, and from the fit stderr,
 // n_points, effective_points, rms_log_velocity, scenes} (nonlocal_amplitude.hpp): the A of the
-// nonlocal rheology when the scene sets none.
+// nonlocal rheology when the scene sets none. Optional "wall_lateral_stress": {form ("linear_I" | "linear_I_q6"), k0_disordered,
+// k1_disordered, k0_ordered, k1_ordered, I_range [min, max], covariance [[...]], n_points, rms,
+// sliding_fraction {value, stderr, n_points, n_contact_points}} (lateral_stress_ratio.hpp): the
+// wall law of [continuum] wall_law = "lateral_stress", τw = μpw f K*(I, q6) P.
 #include <vector>
 #include <map>
 #include <optional>
@@ -45,14 +48,18 @@ struct RheologyFile {
   StateFitSummary disordered_fit, ordered_fit;
   FrictionMeasure measure = FrictionMeasure::invariant;
   std::optional<WallFrictionRatio> wall_friction_ratio;
+  std::optional<WallFrictionRatio> wall_sliding_fraction;  // f, with rheology.lateral_stress_ratio
   std::optional<OrderClosure> order_closure;
   OrderClosureFitSummary order_closure_fit;  // meaningful only with order_closure
   std::optional<NonlocalAmplitude> nonlocal_amplitude;
   std::string source;  // path it was read from, for messages
 };
 
-// The wall friction the continuum uses for a channel whose particle–wall coefficient is mu_pw.
-double continuum_wall_friction(const RheologyFile& file, double mu_pw);
+// The wall friction the continuum uses for a channel whose particle–wall coefficient is mu_pw:
+// c_w μpw under the constant ratio, f μpw under the lateral stress law (whose K* the continuum
+// multiplies in at each height); an Error when the file lacks what the law needs.
+double continuum_wall_friction(const RheologyFile& file, double mu_pw,
+                               io::WallLaw law = io::WallLaw::constant_ratio);
 // The scene the continuum solves for a particle scene: its wall friction the continuum's, and its
 // nonlocal amplitude the scene's own, else the file's fitted one (nonlocal_amplitude.hpp).
 io::Scene continuum_scene(const RheologyFile& file, const io::Scene& particle_scene);

@@ -14,6 +14,14 @@
 //   c_w = Σ|τw| / Σ μpw P_h (force-weighted over all bins of all profiles), its standard error
 //   the scatter of the per-bin ratios |τw|/(μpw P_h) over √n.
 // Profiles with μpw < 0.01 carry no measurable wall stress and are skipped.
+//
+// The sliding fraction, the wall's friction on its own normal stress σw (the contacts' normal
+// traction /wall/mean/normal_stress, else −σzz of the wall column), on the same bins (those with
+// a σw),
+//   f = Σ|τw| / Σ μpw σw,
+// is the wall law's other factor where σw comes from the bulk's lateral stress ratio
+// (lateral_stress_ratio.hpp): τw = μpw f σw. Its standard error is the scatter of the per-bin
+// ratios over √n, as for c_w.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -22,6 +30,7 @@
 
 namespace granflow::fitting {
 
+// c_w, or the sliding fraction f (the same statistics of other bin ratios).
 struct WallFrictionRatio {
   double value = 1.0;
   double standard_error = 0.0;
@@ -32,11 +41,14 @@ struct WallFrictionRatio {
 // The sliding wall bins of one or more profiles: |τw| and μpw P_h of each.
 struct WallBins {
   std::vector<double> wall_stress, coulomb_stress;
+  std::vector<double> normal_coulomb_stress;  // μpw σw (NaN where the file has no σw)
   std::vector<bool> from_contacts;  // τw from the wall contacts (else extrapolated σxz)
   void add(const io::Profiles& profiles, const std::string& source);
 };
 
 // c_w of the bins; n_bins = 0 (and value 1) when there are none.
 WallFrictionRatio wall_friction_ratio(const WallBins& bins);
+// f of the bins; n_bins = 0 (and value 1) when there are none.
+WallFrictionRatio wall_sliding_fraction(const WallBins& bins);
 
 }  // namespace granflow::fitting

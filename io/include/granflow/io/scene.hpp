@@ -21,6 +21,7 @@ enum class NonlocalForm { steady, dynamic };               // "steady", "dynamic
 enum class FluidityBase { zero_flux, no_fluidity };        // "zero_flux", "no_fluidity"
 enum class NonlocalSolver { fixed_point, newton };         // "fixed_point", "newton"
 enum class OrderStart { flow, ordered, disordered };       // "flow", "ordered", "disordered"
+enum class WallLaw { constant_ratio, lateral_stress };     // "constant_ratio", "lateral_stress"
 
 const char* name_of(ShearRateScheme value);
 const char* name_of(SolverMethod value);
@@ -31,6 +32,7 @@ const char* name_of(NonlocalForm value);
 const char* name_of(FluidityBase value);
 const char* name_of(NonlocalSolver value);
 const char* name_of(OrderStart value);
+const char* name_of(WallLaw value);
 // The choice spelled `name` in a scene file; throws granflow::Error listing the spellings.
 template <class Choice>
 Choice choice_named(const std::string& name);
@@ -98,6 +100,10 @@ struct ContinuumSpec {
   // stress ratio tan β of a channel whose walls carry no shear, or the bulk ordered or disordered
   // throughout (continuum/prediction.hpp); a closure with two steady states keeps the one it reaches.
   OrderStart order_start = OrderStart::flow;
+  // The sidewalls' Coulomb stress: c_w μpw P with the rheology file's one ratio c_w, or
+  // μpw f K*(I, q6) P with the bulk's lateral stress ratio at each height
+  // (fitting/lateral_stress_ratio.hpp, continuum/prediction.hpp).
+  WallLaw wall_law = WallLaw::constant_ratio;
 };
 
 struct Scene {

@@ -9,7 +9,11 @@
 //   4. a state with fewer bins takes the fallback file's parameters (no standard errors, n_points
 //      0); without a fallback it is fitted anyway, and the fit refuses it with its own message;
 //   5. the ordered state's q̄6 must exceed the disordered one's (the interpolation in q6 needs it);
-//   6. in the continuum measure, the walls' effective friction ratio from the wall bins;
+//   6. in the continuum measure, the walls' effective friction ratio from the wall bins; and the
+//      wall law that follows the flow: the bulk's lateral stress ratio K*(I, q6) fitted to the
+//      bulk bins at the states' q̄6 (fitting/lateral_stress_ratio.hpp) with the wall bins' sliding
+//      fraction, in the file's "wall_lateral_stress" section (left out, and the reason kept in
+//      RheologyFitResult::lateral_stress_note, where the bins cannot determine it);
 //   7. with steady profiles at two or more wall frictions, the order-field closure fitted to their
 //      q6 maps (order_closure_fit.hpp), written into the file's "order_closure" section;
 //   8. when asked, and a steady profile has a creeping bed, the nonlocal amplitude A fitted to the
@@ -25,6 +29,7 @@
 #include "granflow/fitting/bin_selection.hpp"
 #include "granflow/fitting/fit_data.hpp"
 #include "granflow/fitting/friction_measure.hpp"
+#include "granflow/fitting/lateral_stress_ratio.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/fitting/rheology_fit.hpp"
 #include "granflow/fitting/wall_friction.hpp"
@@ -42,6 +47,7 @@ struct TrainingData {
   fitting::FrictionMeasure measure = fitting::FrictionMeasure::invariant;
   fitting::FitData bins;
   fitting::WallBins wall;
+  fitting::LateralStressBins lateral_stress;
   std::vector<io::Profiles> steady_profiles;
   std::vector<std::string> steady_sources;
 };
@@ -57,6 +63,8 @@ struct RheologyFitSettings {
   std::size_t min_bins = 4;                       // a state is fitted from at least this many bins
   std::optional<fitting::RheologyFile> fallback;  // else the parameters of this file
   bool fit_nonlocal_amplitude = false;            // step 8 (one nonlocal solve per scene and evaluation)
+  // step 6: the lateral stress ratio's form (one line in I: what the shipped scenes prefer out of sample)
+  fitting::LateralStressForm lateral_stress_form = fitting::LateralStressForm::linear_I;
   NonlocalFitForm nonlocal_form;                  // the fluidity equation step 8 fits A with
   fitting::OrderClosureForm order_closure_form = fitting::OrderClosureForm::stress_ratio;  // step 7
   std::function<void(const std::string&)> progress;  // hears step 8's evaluations (may be empty)
@@ -71,6 +79,7 @@ struct RheologyFitResult {
   fitting::RheologyFile file;
   std::optional<OrderClosureFit> order_closure;  // step 7, when the data allow it
   std::optional<NonlocalAmplitudeFit> nonlocal_amplitude;  // step 8, when asked and the data allow it
+  std::string lateral_stress_note;  // step 6: why the file has no wall_lateral_stress ("" when it has one)
 };
 
 // Steps 3–8 on the selection of step 2.
