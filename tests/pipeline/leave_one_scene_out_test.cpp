@@ -115,5 +115,42 @@ TEST(LeaveOneSceneOut, HeldOutCreepingBedsWithTheNonlocalRheology) {
   }
 }
 
+// The lateral stress wall law, held out with each scene's own DEM q6 map (README "wall laws",
+// `make demo`): K*(I) and the sliding fraction fitted to the others with the rheology. It carries
+// the walls' normal stress from one flow to another better than the constant ratio: mean |error|
+// 10.8 % against 14.9 %, the largest 23.7 % (μpw = 0.01) against 40.3 % (μpw = 0.05).
+constexpr double kLateralMeanError = 0.125;  // mean |Q_c − Q_d| / Q_d over the held-out scenes: 0.108
+constexpr double kLateralFlowRate = 0.27;    // each scene: worst 0.237 (μpw = 0.01)
+
+TEST(LeaveOneSceneOut, HeldOutScenesWithTheLateralStressWallLaw) {
+  const ShippedData data = read_shipped_data(GRANFLOW_SOURCE_DATA);
+  const auto paper = fitting::read_rheology_file(GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json");
+  const RheologyFitSettings settings = shipped_fit_settings(paper);
+  std::vector<io::Profiles> lateral;
+  for (const io::Profiles* p : data.steady) {
+    lateral.push_back(*p);
+    lateral.back().scene.continuum.wall_law = io::WallLaw::lateral_stress;
+  }
+  std::vector<const io::Profiles*> pointers;
+  for (const io::Profiles& p : lateral) pointers.push_back(&p);
+  const std::vector<NamedValidation> constant =
+      leave_one_out(data.steady, data.steady_paths, fitting::FrictionMeasure::continuum, settings);
+  const std::vector<NamedValidation> rows =
+      leave_one_out(pointers, data.steady_paths, fitting::FrictionMeasure::continuum, settings);
+  double lateral_sum = 0.0, constant_sum = 0.0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const std::string& name = rows[r].name;
+    ASSERT_TRUE(rows[r].run.failure.empty()) << name << ": " << rows[r].run.failure;
+    EXPECT_EQ(rows[r].run.prediction.field.notes.at("wall_law"), "lateral_stress") << name;
+    const double error = std::abs(rows[r].run.report.flow_rate_rel_error);
+    EXPECT_LT(error, kLateralFlowRate) << name;
+    lateral_sum += error, constant_sum += std::abs(constant[r].run.report.flow_rate_rel_error);
+    std::printf("%-45s flow-rate error: lateral stress %+.1f %%, constant ratio %+.1f %%\n", name.c_str(),
+                100 * rows[r].run.report.flow_rate_rel_error, 100 * constant[r].run.report.flow_rate_rel_error);
+  }
+  EXPECT_LT(lateral_sum / double(rows.size()), kLateralMeanError);
+  EXPECT_LT(lateral_sum, constant_sum) << "the wall law that follows the flow no longer beats the constant ratio";
+}
+
 }  // namespace
 }  // namespace granflow::pipeline

@@ -18,6 +18,11 @@
 // No steady state (tan β ≥ μm(q6) at the free surface, where walls carry no load since P → 0, or
 // no solver reaching one) is a granflow::Error(no_solution) with one line.
 //
+// Under [continuum] wall_law = "lateral_stress" the sidewalls' μw of each row is the scene's μw
+// (μpw f, fitting::continuum_scene) times the bulk's lateral stress ratio K*(I, q6) of that row
+// (fitting/lateral_stress_ratio.hpp), lagged with the mass balance until it settles; the
+// rheology must carry K*, else an Error(bad_input).
+//
 // An order closure of the stress_ratio form (fitting/order_closure.hpp) orders on the flow's own
 // stress ratio: the flow and the order field are then solved in turn until the field is still
 // (at most 30 passes, else an Error(no_solution) saying by how much it still moved).
