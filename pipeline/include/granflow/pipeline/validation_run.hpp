@@ -27,10 +27,13 @@ struct ValidationOptions {
 };
 
 struct ValidationRun {
-  double wall_friction = 0.0;      // the continuum's μw
+  // The continuum's μw; under the lateral stress wall law the walls' effective Σ τw / Σ P over
+  // their sliding rows (NaN where none slides), beside the DEM's own.
+  double wall_friction = 0.0;
   double dem_wall_friction = NAN;  // the profile's own τw/P_h on its sliding wall bins (NaN: none)
   // The flow-rate error's standard error from the wall ratio's: ½ |Q(r − σr) − Q(r + σr)| / Q_DEM
-  // (NaN when the file has no wall ratio with an error, or the walls do not slide).
+  // (NaN when the file has no wall ratio with an error, the walls do not slide, or the scene uses
+  // the lateral stress wall law, whose errors the prediction band carries).
   double flow_rate_wall_error = NAN;
   // The DEM flow rate's own standard error over its sets, relative: s(Q_set) / (√n Q̄_set)
   // (NaN with fewer than two sets) — how well the DEM itself knows the number compared with.
