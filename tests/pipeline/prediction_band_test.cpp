@@ -51,6 +51,39 @@ TEST(PredictionBand, OneParameterIsHalfTheSpreadOfTwoSolves) {
   EXPECT_GT(band.vx_std.maxCoeff(), 0.0);
 }
 
+// Under the lateral stress wall law the band moves K* (with linear_I: k0 and k1, each both states'
+// line) and the sliding fraction f, not c_w: with only f uncertain it is ½|Q(f + σ) − Q(f − σ)|,
+// and K*'s covariance adds its two axes.
+TEST(PredictionBand, TheLateralStressLawMovesKAndTheSlidingFraction) {
+  io::Scene s = scene();
+  s.continuum.wall_law = io::WallLaw::lateral_stress;
+  const continuum::Q6Source q6 = continuum::uniform_q6(0.3);
+  fitting::RheologyFile f = with_wall_ratio(0.04);
+  fitting::LateralStressRatio law;
+  law.form = fitting::LateralStressForm::linear_I;
+  law.k = {0.99, -0.67, 0.99, -0.67};
+  law.I_min = 0.001, law.I_max = 0.8;
+  f.rheology.lateral_stress_ratio = law;
+  f.wall_sliding_fraction = fitting::WallFrictionRatio{0.97, 0.03, 30, 0};
+  auto lateral_solve = [&](const fitting::RheologyFile& file) {
+    return continuum::predict(fitting::continuum_scene(file, s), file.rheology, q6);
+  };
+  const continuum::Prediction central = lateral_solve(f);
+  const PredictionBand only_f = prediction_band({s, &f, q6, false}, central);
+  fitting::RheologyFile low = f, high = f;
+  low.wall_sliding_fraction->value -= 0.03;
+  high.wall_sliding_fraction->value += 0.03;
+  const double direct = 0.5 * std::abs(lateral_solve(high).flow_rate - lateral_solve(low).flow_rate);
+  EXPECT_EQ(only_f.parameters, 1);
+  EXPECT_GT(direct, 0.0);
+  EXPECT_NEAR(only_f.flow_rate_std, direct, 1e-6 * direct);
+  f.rheology.lateral_stress_ratio->covariance << 4e-4, -1e-3, 4e-4, -1e-3, -1e-3, 3e-3, -1e-3, 3e-3, 4e-4, -1e-3, 4e-4,
+      -1e-3, -1e-3, 3e-3, -1e-3, 3e-3;
+  const PredictionBand with_k = prediction_band({s, &f, q6, false}, central);
+  EXPECT_EQ(with_k.parameters, 3);
+  EXPECT_GT(with_k.flow_rate_std, only_f.flow_rate_std);
+}
+
 TEST(PredictionBand, GrowsInProportionToTheStandardErrors) {
   const io::Scene s = scene();
   const continuum::Q6Source q6 = continuum::uniform_q6(0.3);
