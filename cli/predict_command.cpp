@@ -94,7 +94,12 @@ void print_summary(const continuum::Prediction& p, const io::Scene& scene, const
       std::printf("order and flow           q_o %.3g below the stress ratio %.3g (width %.3g); %d flow solves\n",
                   c.q_ordered, c.stress_ratio_threshold, c.stress_ratio_width, p.order_passes);
   }
-  std::printf("wall friction mu_w       %.4g (%s)\n", scene.channel.wall_friction, io::name_of(scene.continuum.wall_condition));
+  if (scene.continuum.wall_law == io::WallLaw::lateral_stress)
+    std::printf("wall friction mu_w       f mu_pw K*(I) = %.4g K*(I): %.4g over the sliding rows (%s, lateral_stress)\n",
+                scene.channel.wall_friction, continuum::sliding_wall_friction(p),
+                io::name_of(scene.continuum.wall_condition));
+  else
+    std::printf("wall friction mu_w       %.4g (%s)\n", scene.channel.wall_friction, io::name_of(scene.continuum.wall_condition));
   std::printf("height H                 %.6g\n", p.height);
   std::printf("flow rate (int phi vx)   %.6g\n", p.flow_rate);
   std::printf("surface centre velocity  %.6g\n", p.surface_centre_velocity);

@@ -716,6 +716,19 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
+double sliding_wall_friction(const Prediction& p) {
+  const io::Field& f = p.field;
+  if (!f.wall.count("left_slip") || !f.wall.count("pressure")) return NAN;
+  double stress = 0.0, pressure = 0.0;
+  for (const char* side : {"left", "right"}) {
+    const Eigen::VectorXd& slip = f.wall.at(std::string(side) + "_slip");
+    const Eigen::VectorXd& tau = f.wall.at(std::string(side) + "_stress");
+    for (Eigen::Index j = 0; j < slip.size(); ++j)
+      if (slip[j] > 100.0 * p.regularisation) stress += std::abs(tau[j]), pressure += f.wall.at("pressure")[j];
+  }
+  return pressure > 0.0 ? stress / pressure : NAN;
+}
+
 const char* outcome_name(Outcome outcome) {
   switch (outcome) {
     case Outcome::flowing: return "flowing";

@@ -16,26 +16,6 @@ OrderSource order_source_named(const std::string& name) {
   throw Error("--q6-source must be dem or closure (got \"" + name + "\")", ErrorKind::bad_input);
 }
 
-namespace {
-
-// The walls' effective friction of a prediction, Σ τw / Σ P over the rows where the walls slide
-// (slip above 100 regularisation widths, where s_δ(u) is 1 to 5e-5), both walls: the constant
-// law's μw, and what the lateral stress law's rows come to (NaN where no row slides).
-double sliding_wall_friction(const continuum::Prediction& p) {
-  const io::Field& f = p.field;
-  if (!f.wall.count("left_slip") || !f.wall.count("pressure")) return NAN;
-  double stress = 0.0, pressure = 0.0;
-  for (const char* side : {"left", "right"}) {
-    const Eigen::VectorXd& slip = f.wall.at(std::string(side) + "_slip");
-    const Eigen::VectorXd& tau = f.wall.at(std::string(side) + "_stress");
-    for (Eigen::Index j = 0; j < slip.size(); ++j)
-      if (slip[j] > 100.0 * p.regularisation) stress += std::abs(tau[j]), pressure += f.wall.at("pressure")[j];
-  }
-  return pressure > 0.0 ? stress / pressure : NAN;
-}
-
-}  // namespace
-
 ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::RheologyFile& rheology,
                                 const std::string& source, const ValidationOptions& options) {
   const OrderSource order = options.order;
@@ -53,7 +33,7 @@ ValidationRun validate_profiles(const io::Profiles& profiles, const fitting::Rhe
   run.prediction = continuum::predict(scene, rheology.rheology, q6);
   run.report = continuum::compare_with_dem(profiles, run.prediction.field);
   const bool lateral = scene.continuum.wall_law == io::WallLaw::lateral_stress;
-  if (lateral) run.wall_friction = sliding_wall_friction(run.prediction);
+  if (lateral) run.wall_friction = continuum::sliding_wall_friction(run.prediction);
 
   const Eigen::VectorXd& sets = profiles.set_flow_rate;
   if (sets.size() >= 2) {

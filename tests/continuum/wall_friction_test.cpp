@@ -139,6 +139,18 @@ TEST(WallFriction, LateralStressLawHoldsAtTheSteadyState) {
   EXPECT_GT(p.flow_rate, at_slowest.flow_rate);
 }
 
+// The walls' effective friction over their sliding rows is the constant law's μw (s_δ within 5e-5
+// of 1 there), and the lateral law's μw times the rows' mean K*, between its smallest and largest.
+TEST(WallFriction, SlidingWallFrictionIsTheRowsMeanRatio) {
+  const Prediction constant = paper_section(0.3);
+  EXPECT_NEAR(sliding_wall_friction(constant), 0.3, 5e-5 * 0.3);
+  const fitting::LateralStressRatio law = lateral_law(0.82, -0.11, 1.14, -0.97);
+  const Prediction lateral = lateral_section(0.3, law, 0.5);
+  const double w = testing::table_one().order_weight(0.5);
+  EXPECT_GT(sliding_wall_friction(lateral), 0.3 * law.at(law.I_max, w));
+  EXPECT_LT(sliding_wall_friction(lateral), 0.3 * law.at(0.0, w));
+}
+
 TEST(WallFriction, LateralStressLawNeedsTheRheologysRatio) {
   io::Scene scene = testing::channel_scene(40.0, 28.0, "coulomb", 0.3, 20, 10);
   scene.continuum.wall_law = io::WallLaw::lateral_stress;

@@ -93,6 +93,11 @@ struct Prediction {
 Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6,
                    const PredictionOptions& options = {});
 
+// The walls' effective friction of a prediction, Σ τw / Σ P over the rows where the walls slide
+// (slip above 100 regularisation widths, where s_δ(u) is 1 to 5e-5), both walls: the constant
+// law's μw, and what the lateral stress law's rows come to (NaN where no row slides).
+double sliding_wall_friction(const Prediction& prediction);
+
 // The nonlocal predictions of one scene at many amplitudes A (the amplitude fit): the local steady
 // state every one of them relaxes from is solved once, on construction; at(A) is then what
 // predict() returns for the scene with the nonlocal rheology and that A.
