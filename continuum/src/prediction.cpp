@@ -179,8 +179,6 @@ double full_width_volume(const MomentumBalance& problem, double full_width) {
   return v * full_width / g.width();
 }
 
-// Everything the steady solve works on: the scene's inputs, the height (given, or iterated from the
-// particle count), the full-grid laws at that height, and the reduced problem with its state.
 constexpr double kBulkWallDistance = 2.0;  // d: the lateral stress wall law's bulk cells (as its fit's bins)
 // The lateral stress wall law's rows are settled when no row's μw moves by more than this
 // fraction of the largest between two solves: a hundredth of the law's own relative standard
@@ -188,6 +186,9 @@ constexpr double kBulkWallDistance = 2.0;  // d: the lateral stress wall law's b
 // the solves' own tolerance (≈ 2e-5 on the ordered μpw = 0.15 flow).
 constexpr double kWallRowTolerance = 1e-4;
 constexpr int kMaxLaggedSolves = 80;  // re-solves for the lagged height and walls
+
+// Everything the steady solve works on: the scene's inputs, the height (given, or iterated from the
+// particle count), the full-grid laws at that height, and the reduced problem with its state.
 
 struct SteadySolve {
   const io::Scene& scene;
@@ -899,7 +900,8 @@ Prediction NonlocalPredictions::at(double amplitude) const {
   scene.continuum.nonlocal_amplitude = amplitude;
   const LocalSteadyState& local = *inputs_->local;
   SteadySolve s{scene,         local.s.rheology, local.s.q6, local.s.p,       local.s.reduction, local.s.height_from_count,
-                local.s.particle_volume, local.s.H, local.s.section, local.s.reduced, local.s.u, local.s.phi, {}, {}};
+                local.s.particle_volume, local.s.H, local.s.section, local.s.reduced, local.s.u, local.s.phi, {}, {},
+                local.s.wall_rows};
   Prediction result = local.result;
   relax_to_nonlocal(s, amplitude, local.copt, result);
   finish(s, result);

@@ -45,6 +45,24 @@ TEST(CreepingBins, AreTheResolvedSlowBinsWithinSixDiametersBelowTheBed) {
   EXPECT_TRUE(creeping_bins(testing::synthetic_profiles()).empty());
 }
 
+// Under the lateral stress wall law the sweep relaxes from the local state with its settled wall
+// rows, as predict() does: the same flow rate and the same walls' force.
+TEST(NonlocalAmplitudeFit, SweepKeepsTheLateralStressWallRows) {
+  io::Profiles p = shipped_bed();
+  p.scene.continuum.wall_law = io::WallLaw::lateral_stress;
+  const continuum::Q6Source q6 = continuum::q6_from_profile_map(p);
+  const io::Scene scene = fitting::continuum_scene(shipped_fit(), p.scene);
+  const continuum::NonlocalPredictions sweep(scene, shipped_fit().rheology, q6);
+  io::Scene nonlocal = scene;
+  nonlocal.continuum.rheology = io::RheologyModel::nonlocal;
+  nonlocal.continuum.nonlocal_amplitude = 0.5;
+  const continuum::Prediction direct = continuum::predict(nonlocal, shipped_fit().rheology, q6);
+  const continuum::Prediction swept = sweep.at(0.5);
+  EXPECT_EQ(swept.flow_rate, direct.flow_rate);
+  EXPECT_EQ(swept.wall_force, direct.wall_force);
+  EXPECT_EQ(swept.field.notes.at("wall_law"), "lateral_stress");
+}
+
 TEST(NonlocalAmplitudeFit, RecoversTheAmplitudeThatMadeTheTail) {
   constexpr double kTrue = 0.8;
   io::Profiles p = shipped_bed();
