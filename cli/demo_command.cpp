@@ -13,15 +13,17 @@
 //      the fit to the others (pipeline/leave_one_out.hpp), once with its own q6 map and once from
 //      its scene alone (the order closure, with the prediction band); every steady scene with the
 //      nonlocal rheology beside the local one (A fitted to the training scenes' creeping beds), and
-//      leave-one-scene-out with it over the scenes with a creeping bed;
+//      leave-one-scene-out with it over the scenes with a creeping bed; and the leave-one-scene-out
+//      with the lateral stress wall law (K* and the sliding fraction fitted to the others) beside
+//      the constant ratio, with the DEM's q6 maps and from the scene alone;
 //   5. the reference paper's claims one by one, each with its number on the shipped DEM data,
 //      each flow's latest steady state (pipeline/paper_claims.hpp); and the steady states of order
 //      and flow of the disordered end case over β from its scene alone, one or two
 //      (pipeline/order_steady_state_scan.hpp);
 //   6. draw the paper's figures and the runs' flow histories into ./granflow-demo;
 //   7. with --report, write every table of 1–5 into a markdown report; with --readme, the summary
-//      of the in-sample and held-out validations, the scene-alone table, the nonlocal table and
-//      the claims table into the document's generated blocks.
+//      of the in-sample and held-out validations, the scene-alone table, the wall-law table, the
+//      nonlocal table and the claims table into the document's generated blocks.
 #include <algorithm>
 #include <array>
 #include <cmath>
