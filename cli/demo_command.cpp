@@ -371,13 +371,9 @@ class Demo {
       if (training_[r]->steady_state == io::SteadyState::reached) local_rows_.push_back(in_sample_[r]), ++steady_training_;
     for (std::size_t r = 0; r < held_out_rows_.size(); ++r)
       if (held_out_[r]->steady_state == io::SteadyState::reached) local_rows_.push_back(held_out_rows_[r]);
-    std::vector<io::Profiles> nonlocal;
-    for (const io::Profiles* p : shipped_.steady) {
-      nonlocal.push_back(*p);
-      nonlocal.back().scene.continuum.rheology = io::RheologyModel::nonlocal;
-    }
-    std::vector<const io::Profiles*> pointers;
-    for (const io::Profiles& p : nonlocal) pointers.push_back(&p);
+    const pipeline::ProfilesSet nonlocal = pipeline::with_scene_change(
+        shipped_.steady, shipped_.steady_paths, [](io::Scene& s) { s.continuum.rheology = io::RheologyModel::nonlocal; });
+    const std::vector<const io::Profiles*> pointers = nonlocal.pointers();
     nonlocal_rows_ = pipeline::validate_each(pointers, shipped_.steady_paths, file);
     table("the nonlocal fluidity rheology ([continuum] rheology = \"nonlocal\", A fitted to the training scenes' "
           "creeping beds): each steady shipped scene with its own q6 map and the continuum-measure fit",
@@ -399,13 +395,9 @@ class Demo {
   // beside the constant ratio's.
   void compare_wall_laws() {
     if (leave_one_out_dem_.empty()) return;
-    std::vector<io::Profiles> lateral;
-    for (const io::Profiles* p : shipped_.steady) {
-      lateral.push_back(*p);
-      lateral.back().scene.continuum.wall_law = io::WallLaw::lateral_stress;
-    }
-    std::vector<const io::Profiles*> pointers;
-    for (const io::Profiles& p : lateral) pointers.push_back(&p);
+    const pipeline::ProfilesSet lateral = pipeline::with_scene_change(
+        shipped_.steady, shipped_.steady_paths, [](io::Scene& s) { s.continuum.wall_law = io::WallLaw::lateral_stress; });
+    const std::vector<const io::Profiles*> pointers = lateral.pointers();
     const auto with_dem_map = pipeline::leave_one_out(pointers, shipped_.steady_paths, fitting::FrictionMeasure::continuum,
                                                       settings_);
     table("leave-one-out with the lateral stress wall law: each steady shipped scene predicted with the rheology, K* "

@@ -14,6 +14,17 @@ std::vector<const io::Profiles*> ProfilesSet::pointers() const {
   return p;
 }
 
+ProfilesSet with_scene_change(const std::vector<const io::Profiles*>& profiles, const std::vector<std::string>& paths,
+                              const std::function<void(io::Scene&)>& change) {
+  ProfilesSet changed;
+  changed.paths = paths;
+  for (const io::Profiles* p : profiles) {
+    changed.profiles.push_back(*p);
+    change(changed.profiles.back().scene);
+  }
+  return changed;
+}
+
 ProfilesSet read_profiles_in(const fs::path& folder) {
   std::vector<fs::path> files;
   if (fs::is_directory(folder))

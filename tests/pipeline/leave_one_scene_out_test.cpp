@@ -77,17 +77,12 @@ TEST(LeaveOneSceneOut, HeldOutCreepingBedsWithTheNonlocalRheology) {
   const ShippedData data = read_shipped_data(GRANFLOW_SOURCE_DATA);
   const auto paper = fitting::read_rheology_file(GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json");
   RheologyFitSettings settings = shipped_fit_settings(paper);
-  std::vector<io::Profiles> nonlocal;
-  for (const io::Profiles* p : data.steady) {
-    nonlocal.push_back(*p);
-    nonlocal.back().scene.continuum.rheology = io::RheologyModel::nonlocal;
-  }
-  std::vector<const io::Profiles*> pointers;
+  const ProfilesSet nonlocal = with_scene_change(data.steady, data.steady_paths,
+                                                 [](io::Scene& s) { s.continuum.rheology = io::RheologyModel::nonlocal; });
+  const std::vector<const io::Profiles*> pointers = nonlocal.pointers();
   std::vector<std::size_t> creeping;
-  for (std::size_t r = 0; r < nonlocal.size(); ++r) {
-    pointers.push_back(&nonlocal[r]);
-    if (creeping_bins(nonlocal[r]).size() >= kMinCreepingBins) creeping.push_back(r);
-  }
+  for (std::size_t r = 0; r < pointers.size(); ++r)
+    if (creeping_bins(*pointers[r]).size() >= kMinCreepingBins) creeping.push_back(r);
   ASSERT_GE(creeping.size(), 4u) << "μpw = 0.15, 0.1 (N = 3000 and 4500) and 0.05 have creeping beds";
   const std::vector<NamedValidation> local =
       leave_one_out(data.steady, data.steady_paths, fitting::FrictionMeasure::continuum, settings, {}, creeping);
@@ -126,13 +121,9 @@ TEST(LeaveOneSceneOut, HeldOutScenesWithTheLateralStressWallLaw) {
   const ShippedData data = read_shipped_data(GRANFLOW_SOURCE_DATA);
   const auto paper = fitting::read_rheology_file(GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json");
   const RheologyFitSettings settings = shipped_fit_settings(paper);
-  std::vector<io::Profiles> lateral;
-  for (const io::Profiles* p : data.steady) {
-    lateral.push_back(*p);
-    lateral.back().scene.continuum.wall_law = io::WallLaw::lateral_stress;
-  }
-  std::vector<const io::Profiles*> pointers;
-  for (const io::Profiles& p : lateral) pointers.push_back(&p);
+  const ProfilesSet lateral = with_scene_change(data.steady, data.steady_paths,
+                                                [](io::Scene& s) { s.continuum.wall_law = io::WallLaw::lateral_stress; });
+  const std::vector<const io::Profiles*> pointers = lateral.pointers();
   const std::vector<NamedValidation> constant =
       leave_one_out(data.steady, data.steady_paths, fitting::FrictionMeasure::continuum, settings);
   const std::vector<NamedValidation> rows =

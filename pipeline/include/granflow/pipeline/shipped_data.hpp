@@ -4,6 +4,7 @@
 // `profiles/later/*.h5`, later steady states of those flows (in no fit, and not scenes of their
 // own: a flow is one scene in leave-one-scene-out).
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,11 @@ struct ShippedData {
   std::vector<const io::Profiles*> steady;
   std::vector<std::string> steady_paths;
 };
+
+// Copies of the profiles, each scene changed by `change` (e.g. another rheology or wall law for
+// the same data), with the same paths.
+ProfilesSet with_scene_change(const std::vector<const io::Profiles*>& profiles, const std::vector<std::string>& paths,
+                              const std::function<void(io::Scene&)>& change);
 
 // The .h5 files directly in folder (none if it does not exist).
 ProfilesSet read_profiles_in(const std::filesystem::path& folder);
