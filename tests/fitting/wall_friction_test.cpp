@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/error.hpp"
@@ -125,6 +126,20 @@ TEST(WallFriction, LateralStressSectionRoundTrips) {
     FAIL() << "a section without sliding_fraction was accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("wall_lateral_stress.sliding_fraction"), std::string::npos) << e.what();
+  }
+  for (const auto& [from, to, key] :
+       {std::tuple<std::string, std::string, std::string>{"\"linear_I_q6\"", "\"quadratic\"", "wall_lateral_stress.form"},
+        {"0.05,", "0.9,", "wall_lateral_stress.I_range"},
+        {"\"value\": 0.97", "\"value\": -0.97", "wall_lateral_stress.sliding_fraction.value"}}) {
+    std::string bad = text;
+    ASSERT_NE(bad.find(from), std::string::npos) << from;
+    bad.replace(bad.find(from), from.size(), to);
+    try {
+      parse_rheology(bad, "bad.json");
+      FAIL() << "accepted " << to;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
   }
 }
 
