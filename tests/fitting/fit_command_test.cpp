@@ -175,11 +175,38 @@ TEST(FitCommand, ContinuumMeasureNeedsTheStresses) {
   EXPECT_THAT(bad.output, HasSubstr("unknown friction measure 'deviatoric' (choose invariant or continuum)"));
 }
 
+// The continuum measure on a profile with sliding walls writes the wall law that follows the flow:
+// K* from its bulk bins, f from its wall bins, in the form asked for (an unknown one is refused).
+TEST(FitCommand, ContinuumFitWritesTheLateralStressWallLaw) {
+  granflow::testing::ScratchFolder dir;
+  const std::string profile = GRANFLOW_SOURCE_DATA "/profiles/paper_b28_n4500_l10_mupw0.15.h5";
+  Result r = run("fit " + profile + " --share I0,b --measure continuum --no-nonlocal -o " + dir.file("r.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("wall law that follows the flow (wall_law = \"lateral_stress\")"));
+  EXPECT_THAT(r.output, HasSubstr("K* (linear_I,"));
+  const RheologyFile f = read_rheology_file(dir.file("r.json"));
+  ASSERT_TRUE(f.rheology.lateral_stress_ratio && f.wall_sliding_fraction);
+  const LateralStressRatio& law = *f.rheology.lateral_stress_ratio;
+  EXPECT_EQ(law.form, LateralStressForm::linear_I);
+  EXPECT_EQ(law.k[0], law.k[2]);
+  EXPECT_GT(law.n_bins, 50u);
+  // K* of a dense flow lies between 0.5 and 1.2 over its I (data/wall_check/wall_law.md: 0.68–0.98 by scene)
+  EXPECT_GT(law.at(law.I_max, 0.0), 0.5);
+  EXPECT_LT(law.at(law.I_min, 0.0), 1.2);
+  EXPECT_EQ(f.wall_sliding_fraction->n_bins, f.wall_friction_ratio->n_bins);
+  Result bad = run("fit " + profile + " --measure continuum --no-nonlocal --lateral-stress-form cubic -o " +
+                   dir.file("s.json"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("--lateral-stress-form"));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("s.json")));
+}
+
 TEST(FitCommand, HelpListsTheFlags) {
   Result r = run("fit --help");
   EXPECT_EQ(r.exit_code, 0);
   for (const char* flag : {"--disordered-q6-max", "--ordered-q6-min", "--I-floor", "--base-exclusion",
-                           "--surface-exclusion", "--share", "--robust", "--check", "--covariance", "--variance-pool"})
+                           "--surface-exclusion", "--share", "--robust", "--check", "--covariance", "--variance-pool",
+                           "--lateral-stress-form"})
     EXPECT_THAT(r.output, HasSubstr(flag));
 }
 
