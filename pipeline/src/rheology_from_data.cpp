@@ -97,7 +97,8 @@ void add_profiles(TrainingData& data, const io::Profiles& profiles, const std::s
   data.bins.insert(data.bins.end(), more.begin(), more.end());
   if (data.measure == fitting::FrictionMeasure::continuum) {
     data.wall.add(profiles, source);
-    data.lateral_stress.add(profiles, source);
+    // a profile without σzz (another code's output) still fits; the wall law then lacks its bins
+    if (profiles.mean.count("stress_zz") && profiles.std.count("stress_zz")) data.lateral_stress.add(profiles, source);
   }
   keep_if_steady(data, profiles, source);
 }
