@@ -64,6 +64,11 @@ void add_wall_lateral_stress(const TrainingData& data, fitting::LateralStressFor
     result.lateral_stress_note = "no sliding wall bins (no profile with wall_friction >= 0.01) for the sliding fraction";
     return;
   }
+  const fitting::WallFrictionRatio fraction = fitting::wall_sliding_fraction(data.wall);
+  if (fraction.n_bins == 0) {
+    result.lateral_stress_note = "no sliding wall bin has the walls' normal stress (stress_zz or the wall contacts)";
+    return;
+  }
   fitting::Rheology& rheology = result.file.rheology;
   try {
     rheology.lateral_stress_ratio =
@@ -72,7 +77,7 @@ void add_wall_lateral_stress(const TrainingData& data, fitting::LateralStressFor
     result.lateral_stress_note = e.what();
     return;
   }
-  result.file.wall_sliding_fraction = fitting::wall_sliding_fraction(data.wall);
+  result.file.wall_sliding_fraction = fraction;
 }
 
 }  // namespace
