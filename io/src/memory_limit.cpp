@@ -13,8 +13,8 @@ namespace {
 
 // A particle: ~33 doubles of state (x, v, ω, F, τ, the dashpot predictions, radius, masses,
 // wall histories) = 264 B, the half Verlet list (~6 neighbours within 2 r_max + skin at
-// φ ≈ 0.6, 40 B each) = 240 B, cell and sort arrays ~50 B, per-thread force buffers 48 B a
-// thread: about 600 B; 1 KiB leaves room for more threads and the contact histories.
+// φ ≈ 0.6, 40 B each) = 240 B, cell and sort arrays ~50 B: about 550 B; 1 KiB leaves room
+// for the contact histories and the lists' growth between rebuilds.
 constexpr double kBytesPerParticle = 1024.0;
 // A base sphere: position, cell and its share of the base pair lists.
 constexpr double kBytesPerBaseSphere = 256.0;

@@ -1,5 +1,6 @@
 // Restart equivalence and determinism.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <cmath>
 
@@ -80,36 +81,57 @@ TEST(Checkpoint, RejectsAFileThatIsNotACheckpoint) {
 TEST(Determinism, SameSeedSameThreadsSameResult) {
   // One thread from the scene on.
   expect_identical(flowing(1), flowing(1));
-  // Two threads over 1500 flowing steps (several rebuilds) from the same state.
+  // Two and three threads over 1500 flowing steps (with rebuilds) from the same state; three
+  // threads share this bed's few layers of cells (a thread of one layer waits for the next).
   const Simulation start = flowing(1);
-  Simulation a = start, b = start;
-  a.set_threads(2);
-  b.set_threads(2);
-  a.step(1500);
-  b.step(1500);
-  expect_identical(a, b);
+  for (int threads : {2, 3}) {
+    Simulation a = start, b = start;
+    a.set_threads(threads);
+    b.set_threads(threads);
+    a.step(1500);
+    b.step(1500);
+    EXPECT_GT(a.neighbours().builds, start.neighbours().builds);
+    expect_identical(a, b);
+  }
 }
 
 TEST(Determinism, ThreadsAgreeWithOneThreadToRoundOff) {
-  // Different thread counts sum forces in a different order: equal to round-off at first,
-  // diverging only through the chaos of the flow; 200 steps after the same state keep every
-  // particle within 1e-9. (This caught per-thread force buffers that missed partners across
-  // the periodic boundary.)
-  Simulation one = flowing(1);
-  Simulation two = one;
-  two.set_threads(2);
-  one.step(200);
-  two.step(200);
-  // The thread count changes the work ranges, so `two` rebuilt (and re-sorted) its list: match
-  // particles by id.
-  const auto &p = one.particles(), &q = two.particles();
-  std::vector<std::size_t> index_in_two(q.size());
-  for (std::size_t j = 0; j < q.size(); ++j) index_in_two[static_cast<std::size_t>(q.id[j])] = j;
-  double worst = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    worst = std::max(worst, std::fabs(p.vx[i] - q.vx[index_in_two[static_cast<std::size_t>(p.id[i])]]));
-  EXPECT_LT(worst, 1e-9);
-  EXPECT_NEAR(two.flow_rate(), one.flow_rate(), 1e-9 * std::fabs(one.flow_rate()));
+  // Different thread counts sum the forces on the particles two threads share in a different
+  // order: equal to round-off at first, diverging only through the chaos of the flow; 200 steps
+  // after the same state keep every particle within 1e-9.
+  const Simulation start = flowing(1);
+  for (int threads : {2, 3}) {
+    Simulation one = start, many = start;
+    many.set_threads(threads);
+    one.step(200);
+    many.step(200);
+    const auto &p = one.particles(), &q = many.particles();
+    ASSERT_EQ(p.id, q.id);  // the same list: a new thread count only splits its work anew
+    double worst = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::fabs(p.vx[i] - q.vx[i]));
+    EXPECT_LT(worst, 1e-9);
+    EXPECT_NEAR(many.flow_rate(), one.flow_rate(), 1e-9 * std::fabs(one.flow_rate()));
+  }
+}
+
+TEST(Determinism, CheckpointWithoutCellLayersIsRebuiltAndRuns) {
+  // A checkpoint of the earlier format has per-thread ranges and no cell layers: its list is
+  // rebuilt at the first step (contact histories carried by id), and the run continues as the
+  // uninterrupted one does, to round-off (the new list orders the pairs differently).
+  testing::ScratchFolder folder;
+  const std::string path = folder.file("old.h5");
+  Simulation sim = flowing(1);
+  write_checkpoint(path, sim);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  ASSERT_GE(H5Ldelete(file, "/neighbours/layer_begin", H5P_DEFAULT), 0);
+  ASSERT_GE(H5Fclose(file), 0);
+  Simulation resumed = read_checkpoint(path, 2).simulation;
+  const std::int64_t builds = resumed.neighbours().builds;
+  resumed.step(10);
+  sim.step(10);
+  EXPECT_EQ(resumed.neighbours().builds, builds + 1);
+  EXPECT_NEAR(resumed.flow_rate(), sim.flow_rate(), 1e-9 * std::fabs(sim.flow_rate()));
 }
 
 }  // namespace

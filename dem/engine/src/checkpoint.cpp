@@ -35,6 +35,20 @@ std::vector<std::int32_t> narrow(const std::vector<std::int64_t>& v) {
   return out;
 }
 
+// Whether the layers cover the particles in order and every pair's partner lies in its owner's
+// layer or the next (what lets the force loop's passes run without races).
+bool layers_hold_the_pairs(const NeighbourList& n, std::size_t count) {
+  const std::vector<std::int32_t>& l = n.layer_begin;
+  if (l.size() < 2 || l.front() != 0 || static_cast<std::size_t>(l.back()) != count || !std::is_sorted(l.begin(), l.end()))
+    return false;
+  for (std::size_t layer = 0; layer + 1 < l.size(); ++layer) {
+    const std::int32_t lowest = l[layer], highest = l[std::min(layer + 2, l.size() - 1)];
+    for (std::int32_t a = n.pair_offset[static_cast<std::size_t>(l[layer])]; a < n.pair_offset[static_cast<std::size_t>(l[layer + 1])]; ++a)
+      if (n.pairs[static_cast<std::size_t>(a)].j < lowest || n.pairs[static_cast<std::size_t>(a)].j >= highest) return false;
+  }
+  return true;
+}
+
 // The particle arrays by name, for writing and reading alike.
 template <class State, class Visit>
 void for_each_array(State& s, Visit&& visit) {
@@ -94,9 +108,7 @@ void write_checkpoint(const std::string& path, const Simulation& sim, const Chec
     out.write("/neighbours/base_k", bk);
     out.write("/neighbours/base_image", bimage);
     out.write("/neighbours/base_shear", bshear, 3);
-    out.write("/neighbours/thread_begin", widen(n.thread_begin));
-    out.write("/neighbours/thread_write_begin", widen(n.thread_write_begin));
-    out.write("/neighbours/thread_write_end", widen(n.thread_write_end));
+    out.write("/neighbours/layer_begin", widen(n.layer_begin));
     out.write("/neighbours/x0", n.x0), out.write("/neighbours/y0", n.y0), out.write("/neighbours/z0", n.z0);
     out.attribute("/neighbours", "skin", n.skin);
     out.attribute("/neighbours", "builds", n.builds);
@@ -173,12 +185,12 @@ LoadedCheckpoint read_checkpoint(const std::string& path, int threads) {
   for (std::size_t a = 0; a < bk.size(); ++a)
     n.base_pairs.push_back({static_cast<std::int32_t>(bk[a]), static_cast<std::int32_t>(bimage[a]),
                             {bshear[3 * a], bshear[3 * a + 1], bshear[3 * a + 2]}});
-  n.thread_begin = narrow(in.read_integers("/neighbours/thread_begin"));
-  n.thread_write_begin = narrow(in.read_integers("/neighbours/thread_write_begin"));
-  n.thread_write_end = narrow(in.read_integers("/neighbours/thread_write_end"));
-  if (n.thread_begin.empty() || n.thread_write_end.size() + 1 != n.thread_begin.size() ||
-      n.thread_write_begin.size() != n.thread_write_end.size())
-    throw Error(path + ": checkpoint thread ranges are inconsistent");
+  // The layers of cells. A checkpoint written before the list had them (it has per-thread
+  // ranges instead) gets a new list at its first step, its histories carried over by id.
+  if (in.has("/neighbours/layer_begin")) {
+    n.layer_begin = narrow(in.read_integers("/neighbours/layer_begin"));
+    if (!layers_hold_the_pairs(n, count)) throw Error(path + ": checkpoint cell layers are inconsistent");
+  }
   n.x0 = in.read_doubles("/neighbours/x0"), n.y0 = in.read_doubles("/neighbours/y0"), n.z0 = in.read_doubles("/neighbours/z0");
   n.skin = in.read_number("/neighbours", "skin");
   n.builds = in.read_integer("/neighbours", "builds");

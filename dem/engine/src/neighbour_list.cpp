@@ -19,6 +19,9 @@ struct OldContact {
 
 bool touching(const double* s) { return s[0] != 0.0 || s[1] != 0.0 || s[2] != 0.0; }
 
+// The extra work of a touching pair (its history is not zero) over one that is only listed.
+constexpr double kTouchingPairWork = 6.0;
+
 // Old contacts grouped by owner's new index (CSR).
 struct OldContacts {
   std::vector<std::int32_t> offset;
@@ -231,36 +234,42 @@ void NeighbourList::build(ParticleState& state, const BumpyBase& base, double Lx
     }
   }
 
-  // 8. Work ranges of equal size (one unit per particle plus one per list entry).
-  const int t_count = std::max(1, threads);
-  thread_begin.assign(static_cast<std::size_t>(t_count) + 1, static_cast<std::int32_t>(n));
-  thread_begin[0] = 0;
-  const double total = static_cast<double>(n + pairs.size() + base_pairs.size());
-  int t = 1;
-  for (std::size_t i = 0; i < n && t < t_count; ++i) {
-    const double work = static_cast<double>(i + static_cast<std::size_t>(pair_offset[i]) + static_cast<std::size_t>(base_offset[i]));
-    while (t < t_count && work >= total * t / t_count) thread_begin[static_cast<std::size_t>(t++)] = static_cast<std::int32_t>(i);
-  }
-
-  thread_write_begin.assign(static_cast<std::size_t>(t_count), 0);
-  thread_write_end.assign(static_cast<std::size_t>(t_count), 0);
-  for (int u = 0; u < t_count; ++u) {
-    const std::size_t lo = static_cast<std::size_t>(thread_begin[static_cast<std::size_t>(u)]);
-    const std::size_t hi = static_cast<std::size_t>(thread_begin[static_cast<std::size_t>(u) + 1]);
-    std::int32_t write_begin = static_cast<std::int32_t>(lo), write_end = static_cast<std::int32_t>(hi);
-    for (std::int32_t a = pair_offset[lo]; a < pair_offset[hi]; ++a) {
-      write_begin = std::min(write_begin, pairs[static_cast<std::size_t>(a)].j);
-      write_end = std::max(write_end, pairs[static_cast<std::size_t>(a)].j + 1);
-    }
-    thread_write_begin[static_cast<std::size_t>(u)] = write_begin;
-    thread_write_end[static_cast<std::size_t>(u)] = write_end;
-  }
+  // 8. The layers of cells (y slowest: layer iy is cells iy·nz·nx … (iy+1)·nz·nx − 1), and the
+  //    threads' runs of them.
+  layer_begin.resize(static_cast<std::size_t>(ny) + 1);
+  for (int iy = 0; iy <= ny; ++iy)
+    layer_begin[static_cast<std::size_t>(iy)] = cell_start_[static_cast<std::size_t>(iy) * nz * nx];
+  split_work(threads);
 
   // 9. Reference positions for the displacement test.
   x0 = state.x;
   y0 = state.y;
   z0 = state.z;
   ++builds;
+}
+
+void NeighbourList::split_work(int threads) {
+  const int t_count = std::max(1, threads);
+  const std::size_t layers = layer_begin.size() - 1;
+  // cumulative[L]: the work of the layers below L.
+  std::vector<double> cumulative(layers + 1, 0.0);
+  for (std::size_t layer = 0; layer < layers; ++layer) {
+    const auto lo = static_cast<std::size_t>(layer_begin[layer]), hi = static_cast<std::size_t>(layer_begin[layer + 1]);
+    double touching_pairs = 0.0;
+    for (std::int32_t a = pair_offset[lo]; a < pair_offset[hi]; ++a) touching_pairs += touching(pairs[static_cast<std::size_t>(a)].shear);
+    cumulative[layer + 1] = cumulative[layer] + static_cast<double>(hi - lo) + (pair_offset[hi] - pair_offset[lo]) +
+                            kTouchingPairWork * touching_pairs + (base_offset[hi] - base_offset[lo]);
+  }
+  thread_layers.assign(static_cast<std::size_t>(t_count) + 1, static_cast<std::int32_t>(layers));
+  thread_layers[0] = 0;
+  for (int t = 1; t < t_count; ++t) {
+    // The layer boundary nearest to an equal share.
+    const double share = cumulative.back() * t / t_count;
+    std::size_t cut = static_cast<std::size_t>(std::lower_bound(cumulative.begin(), cumulative.end(), share) - cumulative.begin());
+    if (cut > 0 && share - cumulative[cut - 1] < cumulative[std::min(cut, layers)] - share) --cut;
+    thread_layers[static_cast<std::size_t>(t)] =
+        std::max(thread_layers[static_cast<std::size_t>(t) - 1], static_cast<std::int32_t>(std::min(cut, layers)));
+  }
 }
 
 }  // namespace granflow::dem

@@ -1,14 +1,16 @@
 // The DEM time loop: velocity Verlet, neighbour rebuilds, and the force loop over pairs, base
-// spheres and sidewalls, threaded with per-thread force buffers.
+// spheres and sidewalls, threaded over runs of the neighbour list's layers of cells.
 #include "granflow/dem/simulation.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <barrier>
 #include <chrono>
-#include <optional>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 #include "granflow/dem/particle_insertion.hpp"
@@ -54,15 +56,13 @@ Simulation::Simulation(const Model& model, ParticleState particles, BumpyBase ba
       state_(std::move(particles)),
       base_(std::move(base)),
       list_(std::move(list)),
-      list_valid_(true),
+      list_valid_(!list_.layer_begin.empty()),  // a list without layers is rebuilt on the first step
       time_(time),
       steps_(steps) {
   std::istringstream in(rng_state);
   in >> rng_;
   if (!in) throw Error("unreadable random-number state");  // the checkpoint reader names the file
   set_threads(threads);
-  // The work ranges depend on the thread count: recompute them for this run.
-  if (static_cast<int>(list_.thread_begin.size()) != threads_ + 1) list_valid_ = false;
 }
 
 Simulation Simulation::channel(const io::Scene& scene, int threads) {
@@ -78,11 +78,8 @@ Simulation Simulation::channel(const io::Scene& scene, int threads) {
 void Simulation::set_threads(int threads) {
   omp_set_dynamic(0);  // the team must have exactly threads_ members (one work range each)
   threads_ = threads > 0 ? threads : omp_get_max_threads();
-  buffers_.assign(static_cast<std::size_t>(threads_), {});
-  if (threads_ > 1)
-    for (auto& b : buffers_) b.assign(6 * state_.size(), 0.0);
   max_displacement_sq_.assign(static_cast<std::size_t>(threads_), 0.0);
-  list_valid_ = list_valid_ && static_cast<int>(list_.thread_begin.size()) == threads_ + 1;
+  if (list_valid_) list_.split_work(threads_);
 }
 
 void Simulation::set_model(const Model& model) {
@@ -134,12 +131,16 @@ void Simulation::rebuild() {
   list_valid_ = true;
 }
 
-// Contact forces of thread t's particle range into the given arrays (zeroed by the caller).
+// Contact forces of the layers [first_layer, end_layer), added to the force arrays (zeroed by
+// the integrator): on the layers' particles and on their partners.
 template <bool kFriction, bool kWallFriction>
-void Simulation::forces(int t, double* __restrict fx, double* __restrict fy, double* __restrict fz,
-                        double* __restrict tx, double* __restrict ty, double* __restrict tz) {
-  const std::int32_t begin = list_.thread_begin[static_cast<std::size_t>(t)];
-  const std::int32_t end = list_.thread_begin[static_cast<std::size_t>(t) + 1];
+void Simulation::forces(std::int32_t first_layer, std::int32_t end_layer) {
+  double* __restrict fx = state_.fx.data();
+  double* __restrict fy = state_.fy.data();
+  double* __restrict fz = state_.fz.data();
+  double* __restrict tx = state_.tx.data();
+  double* __restrict ty = state_.ty.data();
+  double* __restrict tz = state_.tz.data();
   const double* x = state_.x.data();
   const double* y = state_.y.data();
   const double* z = state_.z.data();
@@ -170,6 +171,8 @@ void Simulation::forces(int t, double* __restrict fx, double* __restrict fy, dou
   const double Lx = model_.length, half_width = 0.5 * model_.width, dt = model_.dt;
   const ContactLaw law = model_.particle_law;
   const ContactLaw wall_law = model_.wall_law;
+  const std::int32_t begin = list_.layer_begin[static_cast<std::size_t>(first_layer)];
+  const std::int32_t end = list_.layer_begin[static_cast<std::size_t>(end_layer)];
 
   for (std::int32_t i = begin; i < end; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i];
@@ -278,9 +281,6 @@ void Simulation::run_steps(std::int64_t n) {
   const std::size_t count = state_.size();
   if (!list_valid_) rebuild();
   if (!unstable_.empty()) throw Error(unstable_);
-  if (threads_ > 1)
-    for (auto& b : buffers_)
-      if (b.size() != 6 * count) b.assign(6 * count, 0.0);
   for (auto* a : {&state_.px, &state_.py, &state_.pz, &state_.qx, &state_.qy, &state_.qz})
     if (a->size() != count) a->assign(count, 0.0);
   const double dt = model_.dt, half_dt = 0.5 * dt;
@@ -311,6 +311,12 @@ void Simulation::run_steps(std::int64_t n) {
   // on a machine shared with other work does not burn the time slice a descheduled partner
   // needs (OpenMP's default barrier spins far longer: 10× slower with 2 threads on 2 busy cores).
   std::optional<std::barrier<>> sync;
+  // first_done[t]: the last step (counted from 1 in this batch) whose forces of thread t's first
+  // layer are summed; padded to a cache line each.
+  struct alignas(64) StepFlag {
+    std::atomic<std::int64_t> step{0};
+  };
+  const std::unique_ptr<StepFlag[]> first_done(new StepFlag[static_cast<std::size_t>(threads_)]);
 
 #pragma omp parallel num_threads(threads_)
   {
@@ -319,13 +325,12 @@ void Simulation::run_steps(std::int64_t n) {
     Arrays s = bind();
     const int t = omp_get_thread_num();
     const int team = omp_get_num_threads();
-    // This thread's static range, for integration and the reduction of the force buffers.
+    // This thread's static range, for integration.
     const std::size_t begin = count * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
     const std::size_t end = count * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(team);
     // First half kick and drift of particle i: v += ½dt F/m, ω += ½dt τ/I, x += dt v, and the
     // end-of-step prediction for the dashpots v* = v(t+dt/2) + ½dt F(t)/m; returns |x − x0|².
-    // With one thread the forces accumulate in the particle arrays, zeroed here once read.
-    const bool single = team == 1;
+    // The forces are zeroed here once read, ready for the next step's contacts.
     auto kick_and_drift = [&](std::size_t i) {
       const double a = half_dt * s.inv_mass[i];
       s.vx[i] += a * s.fx[i];
@@ -344,7 +349,7 @@ void Simulation::run_steps(std::int64_t n) {
       s.qx[i] = s.wx[i] + b * s.tx[i];
       s.qy[i] = s.wy[i] + b * s.ty[i];
       s.qz[i] = s.wz[i] + b * s.tz[i];
-      if (single) s.fx[i] = s.fy[i] = s.fz[i] = s.tx[i] = s.ty[i] = s.tz[i] = 0.0;  // ready to accumulate
+      s.fx[i] = s.fy[i] = s.fz[i] = s.tx[i] = s.ty[i] = s.tz[i] = 0.0;
       const double ex = s.x[i] - s.x0[i], ey = s.y[i] - s.y0[i], ez = s.z[i] - s.z0[i];
       return ex * ex + ey * ey + ez * ez;
     };
@@ -363,47 +368,54 @@ void Simulation::run_steps(std::int64_t n) {
         if (!unstable_.empty()) break;  // every thread sees it after the barrier
         s = bind();
       }
-      // Contact forces into this thread's buffer (one thread: the particle arrays themselves).
-      // A buffer is zeroed only after the barrier above, so every thread has finished reading
-      // it in the previous step's reduction.
-      double* b = team == 1 ? nullptr : buffers_[static_cast<std::size_t>(t)].data();
-      double* fx = team == 1 ? s.fx : b;
-      double* fy = team == 1 ? s.fy : b + count;
-      double* fz = team == 1 ? s.fz : b + 2 * count;
-      double* tx = team == 1 ? s.tx : b + 3 * count;
-      double* ty = team == 1 ? s.ty : b + 4 * count;
-      double* tz = team == 1 ? s.tz : b + 5 * count;
-      if (!single) {  // only the part of the buffer this thread writes
-        const std::size_t lo = static_cast<std::size_t>(list_.thread_write_begin[static_cast<std::size_t>(t)]);
-        const std::size_t hi = static_cast<std::size_t>(list_.thread_write_end[static_cast<std::size_t>(t)]);
-        std::fill(fx + lo, fx + hi, 0.0), std::fill(fy + lo, fy + hi, 0.0), std::fill(fz + lo, fz + hi, 0.0);
-        std::fill(tx + lo, tx + hi, 0.0), std::fill(ty + lo, ty + hi, 0.0), std::fill(tz + lo, tz + hi, 0.0);
-      }
-      if (friction) {
-        if (wall_friction) forces<true, true>(t, fx, fy, fz, tx, ty, tz);
-        else forces<true, false>(t, fx, fy, fz, tx, ty, tz);
-      } else {
-        if (wall_friction) forces<false, true>(t, fx, fy, fz, tx, ty, tz);
-        else forces<false, false>(t, fx, fy, fz, tx, ty, tz);
-      }
-      if (team > 1) sync->arrive_and_wait();
-      // Sum the buffers in thread order (several threads), add gravity, second half kick, and
-      // (except after the batch's last step) the next step's first kick and drift.
-      if (team > 1) {
-        for (std::size_t i = begin; i < end; ++i) {
-          double sfx = 0.0, sfy = 0.0, sfz = 0.0, stx = 0.0, sty = 0.0, stz = 0.0;
-          for (int u = 0; u < team; ++u) {
-            const auto uu = static_cast<std::size_t>(u);
-            if (static_cast<std::int32_t>(i) < list_.thread_write_begin[uu] ||
-                static_cast<std::int32_t>(i) >= list_.thread_write_end[uu])
-              continue;  // thread u wrote nothing here
-            const double* bu = buffers_[uu].data();
-            sfx += bu[i], sfy += bu[count + i], sfz += bu[2 * count + i];
-            stx += bu[3 * count + i], sty += bu[4 * count + i], stz += bu[5 * count + i];
+      // Contact forces, added straight to the force arrays. Thread t works on its run of layers
+      // (neighbour_list.hpp); the particles it shares with the next thread are those of that
+      // thread's first layer, which its own last layer writes to as partners. So each thread sums
+      // its first layer first and says so, and sums its last layer only once the next thread has
+      // said so (it has then long finished it); a thread of one layer waits before it, and the
+      // last thread never waits. Every particle's forces are summed in one order for a given
+      // thread count. The forces were zeroed by the kick before the barrier above.
+      {
+        auto contacts = [&](std::int32_t first_layer, std::int32_t end_layer) {
+          if (first_layer >= end_layer) return;
+          if (friction) {
+            if (wall_friction) forces<true, true>(first_layer, end_layer);
+            else forces<true, false>(first_layer, end_layer);
+          } else {
+            if (wall_friction) forces<false, true>(first_layer, end_layer);
+            else forces<false, false>(first_layer, end_layer);
           }
-          s.fx[i] = sfx, s.fy[i] = sfy, s.fz[i] = sfz, s.tx[i] = stx, s.ty[i] = sty, s.tz[i] = stz;
+        };
+        const std::int64_t this_step = step_index + 1;
+        // std::atomic wait spins briefly and then sleeps in the kernel, as the barrier does.
+        auto say_first_done = [&] {
+          first_done[t].step.store(this_step, std::memory_order_release);
+          first_done[t].step.notify_all();
+        };
+        auto wait_for_next = [&] {
+          if (t + 1 == team) return;
+          std::atomic<std::int64_t>& next = first_done[t + 1].step;
+          for (std::int64_t seen = next.load(std::memory_order_acquire); seen < this_step;
+               seen = next.load(std::memory_order_acquire))
+            next.wait(seen, std::memory_order_acquire);
+        };
+        const std::int32_t first = list_.thread_layers[static_cast<std::size_t>(t)];
+        const std::int32_t end_layer = list_.thread_layers[static_cast<std::size_t>(t) + 1];
+        if (end_layer - first >= 2) {
+          contacts(first, first + 1);
+          say_first_done();
+          contacts(first + 1, end_layer - 1);
+          wait_for_next();
+          contacts(end_layer - 1, end_layer);
+        } else {
+          wait_for_next();
+          contacts(first, end_layer);
+          say_first_done();
         }
+        if (team > 1) sync->arrive_and_wait();
       }
+      // Gravity, the second half kick, and (except after the batch's last step) the next step's
+      // first kick and drift.
       auto second_kick = [&](std::size_t i) {
         const double m = s.mass[i];
         s.fx[i] += m * gx, s.fy[i] += m * gy, s.fz[i] += m * gz;

@@ -6,6 +6,11 @@
 // particles near the base get a second list of base spheres. Histories of touching contacts are
 // carried across rebuilds by permanent particle id. The list stays valid while no particle has
 // moved more than skin/2 since the rebuild (two particles then approach by at most the skin).
+//
+// The cells are one cutoff high, and y is the slowest index of the cell order, so the particles
+// come in horizontal layers of cells, and every listed partner of a particle lies in its own
+// layer or the next one up. Threads that work on runs of layers therefore write to the same
+// particles only where one run ends below the next one's first layer (simulation.cpp).
 #include <cstdint>
 #include <vector>
 
@@ -35,20 +40,22 @@ struct BaseEntry {
 class NeighbourList {
  public:
   // Rebuilds everything (see above): permutes `state` into cell order. Lx is the periodic length,
-  // Lz the width (walls at ±Lz/2), skin the Verlet skin, threads the number of work ranges.
+  // Lz the width (walls at ±Lz/2), skin the Verlet skin, threads the number of threads to split
+  // the work for (split_work).
   void build(ParticleState& state, const BumpyBase& base, double Lx, double Lz, double skin, int threads);
+  // Splits the layers among the threads in consecutive runs of equal work (one unit per particle
+  // and per list entry): thread_layers.
+  void split_work(int threads);
 
   // Pairs of particle i: pairs[pair_offset[i] .. pair_offset[i+1]).
   std::vector<std::int32_t> pair_offset;
   std::vector<PairEntry> pairs;
   std::vector<std::int32_t> base_offset;
   std::vector<BaseEntry> base_pairs;
-  // Particle ranges with equal work, one per thread: [thread_begin[t], thread_begin[t+1]).
-  std::vector<std::int32_t> thread_begin;
-  // The particles thread t's forces touch: [thread_write_begin[t], thread_write_end[t]) (in
-  // cell order a partner is within about one layer of cells of i; above i, except across the
-  // periodic x boundary, where it can be at the start of i's row of cells).
-  std::vector<std::int32_t> thread_write_begin, thread_write_end;
+  // Layer L holds the particles [layer_begin[L], layer_begin[L+1]).
+  std::vector<std::int32_t> layer_begin;
+  // Thread t works on the layers [thread_layers[t], thread_layers[t+1]).
+  std::vector<std::int32_t> thread_layers;
   // Positions at the rebuild, for the displacement test.
   std::vector<double> x0, y0, z0;
   double skin = 0.0;

@@ -8,9 +8,10 @@
 //   rebuild the neighbour list if some particle moved more than skin/2 since the last rebuild
 //   F, τ ← gravity + contacts(x, v, ω)                 (contact law at the half-step velocities)
 //   v += ½dt F/m,  ω += ½dt τ/I                        (second half kick)
-// Threads: one OpenMP team per batch of steps; each thread owns a range of particles with equal
-// list work and its own force buffers; buffers are summed in a fixed order, so the result for a
-// given thread count is deterministic. Nothing is printed: progress goes through a callback.
+// Threads: one OpenMP team per batch of steps. Each thread sums the contact forces of a run of
+// the neighbour list's layers of cells straight into the force arrays (neighbour_list.hpp; the
+// one layer two threads share is summed in a fixed order), so the result for a given thread
+// count is deterministic; each thread integrates a static range of particles. Nothing is printed: progress goes through a callback.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -111,8 +112,7 @@ class Simulation {
   void run_steps(std::int64_t n);
   void rebuild();
   template <bool kFriction, bool kWallFriction>
-  void forces(int t, double* __restrict fx, double* __restrict fy, double* __restrict fz, double* __restrict tx,
-              double* __restrict ty, double* __restrict tz);
+  void forces(std::int32_t first_layer, std::int32_t end_layer);
 
   Model model_;
   ParticleState state_;
@@ -124,7 +124,6 @@ class Simulation {
   std::int64_t steps_ = 0;
   int threads_ = 1;
   std::mt19937_64 rng_;
-  std::vector<std::vector<double>> buffers_;  // per thread (more than one): fx fy fz tx ty tz, 6N each
   std::vector<double> max_displacement_sq_;   // per thread
 };
 
