@@ -16,7 +16,7 @@ endfunction()
 
 granflow_dem_library(engine
   SOURCES bumpy_base.cpp checkpoint.cpp contacts.cpp neighbour_list.cpp particle_insertion.cpp particle_state.cpp
-          settling.cpp simulation.cpp snapshot.cpp
+          settling.cpp simulation.cpp snapshot.cpp team_wait.cpp
   LINKS granflow_io OpenMP::OpenMP_CXX)
 granflow_dem_library(measurement
   SOURCES coarse_grain.cpp crystalline_order.cpp flow_history.cpp measurement_setup.cpp q6.cpp set_trend.cpp

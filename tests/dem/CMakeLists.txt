@@ -12,6 +12,7 @@ granflow_test(dem_conservation_test SOURCES conservation_test.cpp LIBS granflow_
 granflow_test(dem_bumpy_base_test SOURCES bumpy_base_test.cpp LIBS granflow_dem)
 granflow_test(dem_channel_test SOURCES channel_test.cpp LIBS granflow_dem)
 granflow_test(dem_checkpoint_test SOURCES checkpoint_test.cpp LIBS granflow_dem)
+granflow_test(dem_team_wait_test SOURCES team_wait_test.cpp LIBS granflow_dem)
 granflow_test(dem_command_test SOURCES dem_command_test.cpp LIBS granflow_dem)
 add_dependencies(dem_command_test granflow)
 granflow_test(dem_reference_scene_test SOURCES reference_scene_test.cpp LIBS granflow_dem SLOW)

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <barrier>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -14,6 +13,7 @@
 #include <sstream>
 
 #include "granflow/dem/particle_insertion.hpp"
+#include "granflow/dem/team_wait.hpp"
 #include "granflow/io/error.hpp"
 
 namespace granflow::dem {
@@ -307,10 +307,11 @@ void Simulation::run_steps(std::int64_t n) {
                   list_.z0.data()};
   };
 
-  // The team's barrier: C++20 std::barrier spins briefly, then sleeps in the kernel, so a team
-  // on a machine shared with other work does not burn the time slice a descheduled partner
-  // needs (OpenMP's default barrier spins far longer: 10× slower with 2 threads on 2 busy cores).
-  std::optional<std::barrier<>> sync;
+  // The team's barrier and flags wait by spinning briefly and then sleeping (team_wait.hpp), so
+  // that a team on a machine shared with other work neither gives its cores away at every wait
+  // nor burns the time slice a descheduled partner needs (OpenMP's default barrier spins far
+  // longer: 10× slower with 2 threads on 2 busy cores).
+  std::optional<TeamBarrier> sync;
   // first_done[t]: the last step (counted from 1 in this batch) whose forces of thread t's first
   // layer are summed; padded to a cache line each.
   struct alignas(64) StepFlag {
@@ -387,17 +388,12 @@ void Simulation::run_steps(std::int64_t n) {
           }
         };
         const std::int64_t this_step = step_index + 1;
-        // std::atomic wait spins briefly and then sleeps in the kernel, as the barrier does.
         auto say_first_done = [&] {
           first_done[t].step.store(this_step, std::memory_order_release);
           first_done[t].step.notify_all();
         };
         auto wait_for_next = [&] {
-          if (t + 1 == team) return;
-          std::atomic<std::int64_t>& next = first_done[t + 1].step;
-          for (std::int64_t seen = next.load(std::memory_order_acquire); seen < this_step;
-               seen = next.load(std::memory_order_acquire))
-            next.wait(seen, std::memory_order_acquire);
+          if (t + 1 < team) wait_until_at_least(first_done[t + 1].step, this_step);
         };
         const std::int32_t first = list_.thread_layers[static_cast<std::size_t>(t)];
         const std::int32_t end_layer = list_.thread_layers[static_cast<std::size_t>(t) + 1];
