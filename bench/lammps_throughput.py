@@ -81,6 +81,7 @@ def main():
     help_text = subprocess.run(["lmp", "-h"], capture_output=True, text=True).stdout
     packages = re.search(r"Installed packages:\s*(.*?)\n\s*\n", help_text, re.S)
     has_openmp = packages is not None and "OPENMP" in packages.group(1).split()
+    a.folder = os.path.abspath(a.folder)
     os.makedirs(a.folder, exist_ok=True)
     data = {size: data_file(a.reference, size, a.folder) for size in sizes}
 

@@ -7,7 +7,10 @@
 #   BUILD=build          the build folder holding bench/* (`make bench` builds them)
 #   BENCH_FULL=1         the settings the README's numbers use (tens of minutes; engines_bench
 #                        needs LAMMPS, `make deps-lammps`); default: quick settings, a few minutes
-#   BENCH_ONLY="fit dem" only these of: coarse_grain dem training_cost fit continuum engines
+#   BENCH_ONLY="fit dem" only these of: coarse_grain dem training_cost fit continuum lammps engines
+#   LAMMPS_REFERENCE=DIR LAMMPS's deck and flowing restarts of the reference scene (in.flow,
+#                        flow_3000_0.0001.restart, flow_9000_0.0001.restart) for the lammps section
+#                        (bench/lammps_throughput.py); without it that section is skipped
 #   <NAME>_BENCH_ARGS    replaces a benchmark's arguments, e.g. DEM_BENCH_ARGS="--own --sizes 300"
 #   DEM_BENCH_DATA3000, DEM_BENCH_DATA9000
 #                        LAMMPS data files of the reference flowing states for dem_bench
@@ -24,7 +27,7 @@ cd "$root"
 build=${BUILD:-build}
 output=${1:-docs/benchmarks.md}
 full=${BENCH_FULL:-0}
-only=${BENCH_ONLY:-coarse_grain dem training_cost fit continuum engines}
+only=${BENCH_ONLY:-coarse_grain dem training_cost fit continuum lammps engines}
 bin="$build/bench"
 work="$build/bench-work"
 mkdir -p "$work" "$(dirname "$output")"
@@ -44,6 +47,7 @@ if [[ "$full" == 1 ]]; then
   fit_args=()
   continuum_args=()
   engines_args=(--rounds 2)
+  lammps_args=(--rounds 3 --sizes 3000,9000 --steps 5000 --warm 500)
 else
   mode="the quick settings"
   coarse_grain_args=(--benchmark_min_time=0.2)
@@ -52,6 +56,7 @@ else
   fit_args=()
   continuum_args=(--quick --methods kinsol)  # the CVODE rows take minutes
   engines_args=()
+  lammps_args=(--rounds 3 --sizes 3000 --steps 3000 --warm 300)
 fi
 [[ -n "${DEM_BENCH_DATA3000:-}" ]] && dem_args+=(--data3000 "$(realpath "$DEM_BENCH_DATA3000")")
 [[ -n "${DEM_BENCH_DATA9000:-}" ]] && dem_args+=(--data9000 "$(realpath "$DEM_BENCH_DATA9000")")
@@ -61,6 +66,7 @@ fi
 [[ -n "${FIT_BENCH_ARGS+x}" ]] && read -r -a fit_args <<<"$FIT_BENCH_ARGS"
 [[ -n "${CONTINUUM_BENCH_ARGS+x}" ]] && read -r -a continuum_args <<<"$CONTINUUM_BENCH_ARGS"
 [[ -n "${ENGINES_BENCH_ARGS+x}" ]] && read -r -a engines_args <<<"$ENGINES_BENCH_ARGS"
+[[ -n "${LAMMPS_BENCH_ARGS+x}" ]] && read -r -a lammps_args <<<"$LAMMPS_BENCH_ARGS"
 
 tmp="$output.tmp.$$"
 trap 'rm -f "$tmp"' EXIT
@@ -147,6 +153,18 @@ if wanted continuum; then
   section continuum_bench fenced \
     "Continuum work-precision: the 1D Bagnold profile and the paper's cross-section, KINSOL and CVODE." \
     -- continuum_bench "${continuum_args[@]}"
+fi
+if wanted lammps; then
+  if ! command -v lmp >/dev/null || ! command -v mpirun >/dev/null; then
+    skipped lammps_throughput "\`lmp\` or \`mpirun\` is not on PATH (\`make deps-lammps\` installs LAMMPS)."
+  elif [[ -z "${LAMMPS_REFERENCE:-}" ]]; then
+    skipped lammps_throughput "LAMMPS_REFERENCE is not set (the folder of LAMMPS's reference deck and flowing restarts)."
+  else
+    section lammps_throughput fenced \
+      "granflow's DEM against LAMMPS's gran/hooke/history on LAMMPS's own flowing states, worker for worker (OpenMP threads against MPI ranks), interleaved rounds (bench/lammps_throughput.py)." \
+      -- /usr/bin/python3 "$root/bench/lammps_throughput.py" --bench "$bin_path/dem_bench" \
+      --reference "$(realpath "$LAMMPS_REFERENCE")" --folder . "${lammps_args[@]}"
+  fi
 fi
 if wanted engines; then
   if [[ "$full" != 1 && -z "${ENGINES_BENCH_ARGS+x}" ]]; then
