@@ -122,6 +122,87 @@ std::string instability(const ParticleState& s, const BumpyBase& base, const Mod
   return "";
 }
 
+// Raw pointers to the particle arrays (no aliasing between them), re-taken after each
+// rebuild since sorting reallocates the arrays.
+struct Arrays {
+  double *__restrict x, *__restrict y, *__restrict z, *__restrict vx, *__restrict vy, *__restrict vz;
+  double *__restrict wx, *__restrict wy, *__restrict wz, *__restrict px, *__restrict py, *__restrict pz;
+  double *__restrict qx, *__restrict qy, *__restrict qz, *__restrict fx, *__restrict fy, *__restrict fz;
+  double *__restrict tx, *__restrict ty, *__restrict tz;
+  const double *__restrict mass, *__restrict inv_mass, *__restrict inv_inertia;
+  const double *__restrict x0, *__restrict y0, *__restrict z0;
+};
+
+// The integrator's loops over particles [begin, end) of one thread (velocity Verlet):
+//   kSecond: gravity added to the contact forces, F += m g, and the second half kick
+//            v += ½dt F/m, ω += ½dt τ/I;
+//   kFirst:  the next step's first half kick with the same F, τ, the drift x += dt v, the
+//            end-of-step prediction for the dashpots v* = v + ½dt F/m, ω* = ω + ½dt τ/I, and the
+//            forces zeroed for the next step's contacts; returns max |x − x0|² (else 0).
+// Each particle's operations come in the same order whether the two are fused or not, so how
+// the steps are batched never changes a result. One loop of independent iterations over the
+// arrays, which the compiler vectorises.
+template <bool kSecond, bool kFirst>
+double kick(const Arrays& s, std::size_t begin, std::size_t end, double dt, const std::array<double, 3>& g) {
+  double* __restrict x = s.x;
+  double* __restrict y = s.y;
+  double* __restrict z = s.z;
+  double* __restrict vx = s.vx;
+  double* __restrict vy = s.vy;
+  double* __restrict vz = s.vz;
+  double* __restrict wx = s.wx;
+  double* __restrict wy = s.wy;
+  double* __restrict wz = s.wz;
+  double* __restrict px = s.px;
+  double* __restrict py = s.py;
+  double* __restrict pz = s.pz;
+  double* __restrict qx = s.qx;
+  double* __restrict qy = s.qy;
+  double* __restrict qz = s.qz;
+  double* __restrict fx = s.fx;
+  double* __restrict fy = s.fy;
+  double* __restrict fz = s.fz;
+  double* __restrict tx = s.tx;
+  double* __restrict ty = s.ty;
+  double* __restrict tz = s.tz;
+  const double* __restrict mass = s.mass;
+  const double* __restrict inv_mass = s.inv_mass;
+  const double* __restrict inv_inertia = s.inv_inertia;
+  const double* __restrict x0 = s.x0;
+  const double* __restrict y0 = s.y0;
+  const double* __restrict z0 = s.z0;
+  const double half_dt = 0.5 * dt, gx = g[0], gy = g[1], gz = g[2];
+  double max_sq = 0.0;
+#pragma omp simd reduction(max : max_sq)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double a = half_dt * inv_mass[i], b = half_dt * inv_inertia[i];
+    double fxi = fx[i], fyi = fy[i], fzi = fz[i];
+    const double txi = tx[i], tyi = ty[i], tzi = tz[i];
+    double vxi = vx[i], vyi = vy[i], vzi = vz[i], wxi = wx[i], wyi = wy[i], wzi = wz[i];
+    if constexpr (kSecond) {
+      const double m = mass[i];
+      fxi += m * gx, fyi += m * gy, fzi += m * gz;
+      vxi += a * fxi, vyi += a * fyi, vzi += a * fzi;
+      wxi += b * txi, wyi += b * tyi, wzi += b * tzi;
+    }
+    if constexpr (kFirst) {
+      vxi += a * fxi, vyi += a * fyi, vzi += a * fzi;
+      wxi += b * txi, wyi += b * tyi, wzi += b * tzi;
+      const double xi = x[i] + dt * vxi, yi = y[i] + dt * vyi, zi = z[i] + dt * vzi;
+      x[i] = xi, y[i] = yi, z[i] = zi;
+      px[i] = vxi + a * fxi, py[i] = vyi + a * fyi, pz[i] = vzi + a * fzi;
+      qx[i] = wxi + b * txi, qy[i] = wyi + b * tyi, qz[i] = wzi + b * tzi;
+      fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0;
+      const double ex = xi - x0[i], ey = yi - y0[i], ez = zi - z0[i];
+      max_sq = std::max(max_sq, ex * ex + ey * ey + ez * ez);
+    } else {
+      fx[i] = fxi, fy[i] = fyi, fz[i] = fzi;  // the last step's forces, gravity included
+    }
+    vx[i] = vxi, vy[i] = vyi, vz[i] = vzi, wx[i] = wxi, wy[i] = wyi, wz[i] = wzi;
+  }
+  return max_sq;
+}
+
 }  // namespace
 
 void Simulation::rebuild() {
@@ -283,21 +364,11 @@ void Simulation::run_steps(std::int64_t n) {
   if (!unstable_.empty()) throw Error(unstable_);
   for (auto* a : {&state_.px, &state_.py, &state_.pz, &state_.qx, &state_.qy, &state_.qz})
     if (a->size() != count) a->assign(count, 0.0);
-  const double dt = model_.dt, half_dt = 0.5 * dt;
-  const double gx = model_.gravity[0], gy = model_.gravity[1], gz = model_.gravity[2];
+  const double dt = model_.dt;
+  const std::array<double, 3> gravity = model_.gravity;
   const double limit_sq = 0.25 * model_.skin * model_.skin;
   const bool friction = model_.particle_law.mu > 0.0;
   const bool wall_friction = model_.wall_law.mu > 0.0;
-  // Raw pointers to the particle arrays (no aliasing between them), re-taken after each
-  // rebuild since sorting reallocates the arrays.
-  struct Arrays {
-    double *__restrict x, *__restrict y, *__restrict z, *__restrict vx, *__restrict vy, *__restrict vz;
-    double *__restrict wx, *__restrict wy, *__restrict wz, *__restrict px, *__restrict py, *__restrict pz;
-    double *__restrict qx, *__restrict qy, *__restrict qz, *__restrict fx, *__restrict fy, *__restrict fz;
-    double *__restrict tx, *__restrict ty, *__restrict tz;
-    const double *__restrict mass, *__restrict inv_mass, *__restrict inv_inertia;
-    const double *__restrict x0, *__restrict y0, *__restrict z0;
-  };
   auto bind = [this] {
     ParticleState& p = state_;
     return Arrays{p.x.data(),  p.y.data(),  p.z.data(),  p.vx.data(), p.vy.data(), p.vz.data(), p.wx.data(),
@@ -329,35 +400,8 @@ void Simulation::run_steps(std::int64_t n) {
     // This thread's static range, for integration.
     const std::size_t begin = count * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
     const std::size_t end = count * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(team);
-    // First half kick and drift of particle i: v += ½dt F/m, ω += ½dt τ/I, x += dt v, and the
-    // end-of-step prediction for the dashpots v* = v(t+dt/2) + ½dt F(t)/m; returns |x − x0|².
-    // The forces are zeroed here once read, ready for the next step's contacts.
-    auto kick_and_drift = [&](std::size_t i) {
-      const double a = half_dt * s.inv_mass[i];
-      s.vx[i] += a * s.fx[i];
-      s.vy[i] += a * s.fy[i];
-      s.vz[i] += a * s.fz[i];
-      const double b = half_dt * s.inv_inertia[i];
-      s.wx[i] += b * s.tx[i];
-      s.wy[i] += b * s.ty[i];
-      s.wz[i] += b * s.tz[i];
-      s.x[i] += dt * s.vx[i];
-      s.y[i] += dt * s.vy[i];
-      s.z[i] += dt * s.vz[i];
-      s.px[i] = s.vx[i] + a * s.fx[i];
-      s.py[i] = s.vy[i] + a * s.fy[i];
-      s.pz[i] = s.vz[i] + a * s.fz[i];
-      s.qx[i] = s.wx[i] + b * s.tx[i];
-      s.qy[i] = s.wy[i] + b * s.ty[i];
-      s.qz[i] = s.wz[i] + b * s.tz[i];
-      s.fx[i] = s.fy[i] = s.fz[i] = s.tx[i] = s.ty[i] = s.tz[i] = 0.0;
-      const double ex = s.x[i] - s.x0[i], ey = s.y[i] - s.y0[i], ez = s.z[i] - s.z0[i];
-      return ex * ex + ey * ey + ez * ez;
-    };
-    // The first step's kick; later ones are fused with the previous step's second kick below
-    // (the same operations in the same order, so batching never changes a result).
-    double max_sq = 0.0;
-    for (std::size_t i = begin; i < end; ++i) max_sq = std::max(max_sq, kick_and_drift(i));
+    // The first step's kick; later ones are fused with the previous step's second kick below.
+    double max_sq = kick<false, true>(s, begin, end, dt, gravity);
     for (std::int64_t step_index = 0; step_index < n; ++step_index) {
       max_displacement_sq_[static_cast<std::size_t>(t)] = max_sq;
       if (team > 1) sync->arrive_and_wait();
@@ -412,28 +456,7 @@ void Simulation::run_steps(std::int64_t n) {
       }
       // Gravity, the second half kick, and (except after the batch's last step) the next step's
       // first kick and drift.
-      auto second_kick = [&](std::size_t i) {
-        const double m = s.mass[i];
-        s.fx[i] += m * gx, s.fy[i] += m * gy, s.fz[i] += m * gz;
-        const double a = half_dt * s.inv_mass[i];
-        s.vx[i] += a * s.fx[i];
-        s.vy[i] += a * s.fy[i];
-        s.vz[i] += a * s.fz[i];
-        const double bi = half_dt * s.inv_inertia[i];
-        s.wx[i] += bi * s.tx[i];
-        s.wy[i] += bi * s.ty[i];
-        s.wz[i] += bi * s.tz[i];
-      };
-      double next_max_sq = 0.0;
-      if (step_index + 1 < n) {
-        for (std::size_t i = begin; i < end; ++i) {
-          second_kick(i);
-          next_max_sq = std::max(next_max_sq, kick_and_drift(i));
-        }
-      } else {
-        for (std::size_t i = begin; i < end; ++i) second_kick(i);
-      }
-      max_sq = next_max_sq;
+      max_sq = step_index + 1 < n ? kick<true, true>(s, begin, end, dt, gravity) : kick<true, false>(s, begin, end, dt, gravity);
     }
   }
   if (!unstable_.empty()) throw Error(unstable_);
