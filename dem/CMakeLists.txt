@@ -18,6 +18,9 @@ granflow_dem_library(engine
   SOURCES bumpy_base.cpp checkpoint.cpp contacts.cpp neighbour_list.cpp particle_insertion.cpp particle_state.cpp
           settling.cpp simulation.cpp snapshot.cpp team_wait.cpp
   LINKS granflow_io OpenMP::OpenMP_CXX)
+# The engine reads no errno: without it, sqrt is one instruction with no branch to the library
+# for a negative argument, and √kn of the contact law is computed once, not once per contact.
+target_compile_options(granflow_dem_engine PRIVATE -fno-math-errno)
 granflow_dem_library(measurement
   SOURCES coarse_grain.cpp crystalline_order.cpp flow_history.cpp measurement_setup.cpp q6.cpp set_trend.cpp
           sphere_bin_volume.cpp steady_state.cpp
