@@ -134,5 +134,34 @@ TEST(Determinism, CheckpointWithoutCellLayersIsRebuiltAndRuns) {
   EXPECT_NEAR(resumed.flow_rate(), sim.flow_rate(), 1e-9 * std::fabs(sim.flow_rate()));
 }
 
+TEST(Determinism, CheckpointWithLayersThatMissThePairsIsRefused) {
+  // Layers that do not hold each pair within its owner's layer and the next would let two
+  // threads write to one particle at once: the reader refuses them, naming the file.
+  testing::ScratchFolder folder;
+  const std::string path = folder.file("layers.h5");
+  const Simulation sim = flowing(1);
+  write_checkpoint(path, sim);
+  const std::size_t layers = sim.neighbours().layer_begin.size();
+  ASSERT_GE(layers, 4u);
+  // One particle in each layer but the last: their partners then lie layers above.
+  std::vector<long long> squeezed(layers);
+  for (std::size_t l = 0; l < layers; ++l) squeezed[l] = static_cast<long long>(l);
+  squeezed.back() = static_cast<long long>(sim.particles().size());
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const hid_t set = H5Dopen2(file, "/neighbours/layer_begin", H5P_DEFAULT);
+  ASSERT_GE(set, 0);
+  ASSERT_GE(H5Dwrite(set, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, squeezed.data()), 0);
+  H5Dclose(set);
+  H5Fclose(file);
+  try {
+    read_checkpoint(path);
+    FAIL() << "inconsistent layers were read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cell layers"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace granflow::dem
