@@ -36,7 +36,7 @@ std::vector<std::int32_t> narrow(const std::vector<std::int64_t>& v) {
 }
 
 // Whether the layers cover the particles in order and every pair's partner lies in its owner's
-// layer or the next (what lets the force loop's passes run without races).
+// layer or the next (what lets threads on neighbouring runs of layers share only one layer).
 bool layers_hold_the_pairs(const NeighbourList& n, std::size_t count) {
   const std::vector<std::int32_t>& l = n.layer_begin;
   if (l.size() < 2 || l.front() != 0 || static_cast<std::size_t>(l.back()) != count || !std::is_sorted(l.begin(), l.end()))

@@ -19,7 +19,8 @@ struct OldContact {
 
 bool touching(const double* s) { return s[0] != 0.0 || s[1] != 0.0 || s[2] != 0.0; }
 
-// The extra work of a touching pair (its history is not zero) over one that is only listed.
+// The extra work of a touching pair (its history is not zero) over one that is only listed: the
+// weight that balanced two threads best on the μpw = 0.15 training scene (docs/numerics.md).
 constexpr double kTouchingPairWork = 6.0;
 
 // Old contacts grouped by owner's new index (CSR).

@@ -44,7 +44,7 @@ class NeighbourList {
   // the work for (split_work).
   void build(ParticleState& state, const BumpyBase& base, double Lx, double Lz, double skin, int threads);
   // Splits the layers among the threads in consecutive runs of equal work (one unit per particle
-  // and per list entry): thread_layers.
+  // and per list entry, and more per touching pair): thread_layers.
   void split_work(int threads);
 
   // Pairs of particle i: pairs[pair_offset[i] .. pair_offset[i+1]).
