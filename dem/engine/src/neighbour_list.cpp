@@ -19,8 +19,9 @@ struct OldContact {
 
 bool touching(const double* s) { return s[0] != 0.0 || s[1] != 0.0 || s[2] != 0.0; }
 
-// The extra work of a touching pair (its history is not zero) over one that is only listed: the
-// weight that balanced two threads best on the μpw = 0.15 training scene (docs/numerics.md).
+// The extra work of a touching pair or base contact (its history is not zero) over one that is
+// only listed: the weight that balanced two threads best on the μpw = 0.15 training scene
+// (docs/numerics.md).
 constexpr double kTouchingPairWork = 6.0;
 
 // Old contacts grouped by owner's new index (CSR).
@@ -258,6 +259,7 @@ void NeighbourList::split_work(int threads) {
     const auto lo = static_cast<std::size_t>(layer_begin[layer]), hi = static_cast<std::size_t>(layer_begin[layer + 1]);
     double touching_pairs = 0.0;
     for (std::int32_t a = pair_offset[lo]; a < pair_offset[hi]; ++a) touching_pairs += touching(pairs[static_cast<std::size_t>(a)].shear);
+    for (std::int32_t a = base_offset[lo]; a < base_offset[hi]; ++a) touching_pairs += touching(base_pairs[static_cast<std::size_t>(a)].shear);
     cumulative[layer + 1] = cumulative[layer] + static_cast<double>(hi - lo) + (pair_offset[hi] - pair_offset[lo]) +
                             kTouchingPairWork * touching_pairs + (base_offset[hi] - base_offset[lo]);
   }
