@@ -189,7 +189,6 @@ constexpr int kMaxLaggedSolves = 80;  // re-solves for the lagged height and wal
 
 // Everything the steady solve works on: the scene's inputs, the height (given, or iterated from the
 // particle count), the full-grid laws at that height, and the reduced problem with its state.
-
 struct SteadySolve {
   const io::Scene& scene;
   const fitting::Rheology& rheology;
@@ -649,7 +648,7 @@ LocalSteadyState solve_local(const io::Scene& scene, const fitting::Rheology& rh
   if (warm && warm->reduction != result.reduction) warm = nullptr;
   MomentumBalance reduced = build_reduced(result.reduction, p, scene, H, section.laws);
   LocalSteadyState local{SteadySolve{scene, rheology, q6, p, result.reduction, !cs.height.has_value(), particle_volume,
-                                     H, std::move(section), std::move(reduced), {}, {}, {}, {}},
+                                     H, std::move(section), std::move(reduced), {}, {}, {}, {}, {}},
                          {}, {}};
   SteadySolve& s = local.s;
   bagnold_guess(s.reduced, p, s.u, s.phi);
@@ -720,12 +719,13 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 double sliding_wall_friction(const Prediction& p) {
   const io::Field& f = p.field;
   if (!f.wall.count("left_slip") || !f.wall.count("pressure")) return NAN;
+  const Eigen::VectorXd& wall_pressure = f.wall.at("pressure");
   double stress = 0.0, pressure = 0.0;
   for (const char* side : {"left", "right"}) {
     const Eigen::VectorXd& slip = f.wall.at(std::string(side) + "_slip");
     const Eigen::VectorXd& tau = f.wall.at(std::string(side) + "_stress");
     for (Eigen::Index j = 0; j < slip.size(); ++j)
-      if (slip[j] > 100.0 * p.regularisation) stress += std::abs(tau[j]), pressure += f.wall.at("pressure")[j];
+      if (slip[j] > 100.0 * p.regularisation) stress += std::abs(tau[j]), pressure += wall_pressure[j];
   }
   return pressure > 0.0 ? stress / pressure : NAN;
 }

@@ -122,17 +122,6 @@ std::string instability(const ParticleState& s, const BumpyBase& base, const Mod
   return "";
 }
 
-// Raw pointers to the particle arrays (no aliasing between them), re-taken after each
-// rebuild since sorting reallocates the arrays.
-struct Arrays {
-  double *__restrict x, *__restrict y, *__restrict z, *__restrict vx, *__restrict vy, *__restrict vz;
-  double *__restrict wx, *__restrict wy, *__restrict wz, *__restrict px, *__restrict py, *__restrict pz;
-  double *__restrict qx, *__restrict qy, *__restrict qz, *__restrict fx, *__restrict fy, *__restrict fz;
-  double *__restrict tx, *__restrict ty, *__restrict tz;
-  const double *__restrict mass, *__restrict inv_mass, *__restrict inv_inertia;
-  const double *__restrict x0, *__restrict y0, *__restrict z0;
-};
-
 // The integrator's loops over particles [begin, end) of one thread (velocity Verlet):
 //   kSecond: gravity added to the contact forces, F += m g, and the second half kick
 //            v += ½dt F/m, ω += ½dt τ/I;
@@ -141,36 +130,38 @@ struct Arrays {
 //            forces zeroed for the next step's contacts; returns max |x − x0|² (else 0).
 // Each particle's operations come in the same order whether the two are fused or not, so how
 // the steps are batched never changes a result. One loop of independent iterations over the
-// arrays, which the compiler vectorises.
+// arrays, which the compiler vectorises (the arrays never alias: restrict pointers to each, taken
+// at every call since a rebuild re-sorts and reallocates them).
 template <bool kSecond, bool kFirst>
-double kick(const Arrays& s, std::size_t begin, std::size_t end, double dt, const std::array<double, 3>& g) {
-  double* __restrict x = s.x;
-  double* __restrict y = s.y;
-  double* __restrict z = s.z;
-  double* __restrict vx = s.vx;
-  double* __restrict vy = s.vy;
-  double* __restrict vz = s.vz;
-  double* __restrict wx = s.wx;
-  double* __restrict wy = s.wy;
-  double* __restrict wz = s.wz;
-  double* __restrict px = s.px;
-  double* __restrict py = s.py;
-  double* __restrict pz = s.pz;
-  double* __restrict qx = s.qx;
-  double* __restrict qy = s.qy;
-  double* __restrict qz = s.qz;
-  double* __restrict fx = s.fx;
-  double* __restrict fy = s.fy;
-  double* __restrict fz = s.fz;
-  double* __restrict tx = s.tx;
-  double* __restrict ty = s.ty;
-  double* __restrict tz = s.tz;
-  const double* __restrict mass = s.mass;
-  const double* __restrict inv_mass = s.inv_mass;
-  const double* __restrict inv_inertia = s.inv_inertia;
-  const double* __restrict x0 = s.x0;
-  const double* __restrict y0 = s.y0;
-  const double* __restrict z0 = s.z0;
+double kick(ParticleState& s, const NeighbourList& list, std::size_t begin, std::size_t end, double dt,
+            const std::array<double, 3>& g) {
+  double* __restrict x = s.x.data();
+  double* __restrict y = s.y.data();
+  double* __restrict z = s.z.data();
+  double* __restrict vx = s.vx.data();
+  double* __restrict vy = s.vy.data();
+  double* __restrict vz = s.vz.data();
+  double* __restrict wx = s.wx.data();
+  double* __restrict wy = s.wy.data();
+  double* __restrict wz = s.wz.data();
+  double* __restrict px = s.px.data();
+  double* __restrict py = s.py.data();
+  double* __restrict pz = s.pz.data();
+  double* __restrict qx = s.qx.data();
+  double* __restrict qy = s.qy.data();
+  double* __restrict qz = s.qz.data();
+  double* __restrict fx = s.fx.data();
+  double* __restrict fy = s.fy.data();
+  double* __restrict fz = s.fz.data();
+  double* __restrict tx = s.tx.data();
+  double* __restrict ty = s.ty.data();
+  double* __restrict tz = s.tz.data();
+  const double* __restrict mass = s.mass.data();
+  const double* __restrict inv_mass = s.inv_mass.data();
+  const double* __restrict inv_inertia = s.inv_inertia.data();
+  const double* __restrict x0 = list.x0.data();
+  const double* __restrict y0 = list.y0.data();
+  const double* __restrict z0 = list.z0.data();
   const double half_dt = 0.5 * dt, gx = g[0], gy = g[1], gz = g[2];
   double max_sq = 0.0;
 #pragma omp simd reduction(max : max_sq)
@@ -369,14 +360,6 @@ void Simulation::run_steps(std::int64_t n) {
   const double limit_sq = 0.25 * model_.skin * model_.skin;
   const bool friction = model_.particle_law.mu > 0.0;
   const bool wall_friction = model_.wall_law.mu > 0.0;
-  auto bind = [this] {
-    ParticleState& p = state_;
-    return Arrays{p.x.data(),  p.y.data(),  p.z.data(),  p.vx.data(), p.vy.data(), p.vz.data(), p.wx.data(),
-                  p.wy.data(), p.wz.data(), p.px.data(), p.py.data(), p.pz.data(), p.qx.data(), p.qy.data(),
-                  p.qz.data(), p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data(),
-                  p.mass.data(), p.inv_mass.data(), p.inv_inertia.data(), list_.x0.data(), list_.y0.data(),
-                  list_.z0.data()};
-  };
 
   // The team's barrier and flags wait by spinning briefly and then sleeping (team_wait.hpp), so
   // that a team on a machine shared with other work neither gives its cores away at every wait
@@ -394,14 +377,13 @@ void Simulation::run_steps(std::int64_t n) {
   {
 #pragma omp single
     sync.emplace(omp_get_num_threads());
-    Arrays s = bind();
     const int t = omp_get_thread_num();
     const int team = omp_get_num_threads();
     // This thread's static range, for integration.
     const std::size_t begin = count * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
     const std::size_t end = count * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(team);
     // The first step's kick; later ones are fused with the previous step's second kick below.
-    double max_sq = kick<false, true>(s, begin, end, dt, gravity);
+    double max_sq = kick<false, true>(state_, list_, begin, end, dt, gravity);
     for (std::int64_t step_index = 0; step_index < n; ++step_index) {
       max_displacement_sq_[static_cast<std::size_t>(t)] = max_sq;
       if (team > 1) sync->arrive_and_wait();
@@ -411,7 +393,6 @@ void Simulation::run_steps(std::int64_t n) {
         if (t == 0) rebuild();
         if (team > 1) sync->arrive_and_wait();
         if (!unstable_.empty()) break;  // every thread sees it after the barrier
-        s = bind();
       }
       // Contact forces, added straight to the force arrays. Thread t works on its run of layers
       // (neighbour_list.hpp); the particles it shares with the next thread are those of that
@@ -456,7 +437,8 @@ void Simulation::run_steps(std::int64_t n) {
       }
       // Gravity, the second half kick, and (except after the batch's last step) the next step's
       // first kick and drift.
-      max_sq = step_index + 1 < n ? kick<true, true>(s, begin, end, dt, gravity) : kick<true, false>(s, begin, end, dt, gravity);
+      max_sq = step_index + 1 < n ? kick<true, true>(state_, list_, begin, end, dt, gravity)
+                                   : kick<true, false>(state_, list_, begin, end, dt, gravity);
     }
   }
   if (!unstable_.empty()) throw Error(unstable_);
