@@ -43,7 +43,7 @@ struct FitCommandOptions {
   bool no_nonlocal = false;  // skip the nonlocal amplitude
   std::string order_closure = "stress_ratio";
   std::string lateral_stress_form = "linear_I";
-  std::string nonlocal_form = "steady", fluidity_base = "zero_flux";
+  std::string nonlocal_form = "steady", fluidity_base = "zero_flux", amplitude_form = "uniform";
 };
 
 void print_selection(const BinSelection& s, const SelectionRules& rules, std::size_t n_inputs) {
@@ -143,10 +143,15 @@ void print_order_closure(const pipeline::OrderClosureFit& fit) {
 // The nonlocal amplitude (pipeline/nonlocal_amplitude_fit.hpp), in-sample.
 void print_nonlocal_amplitude(const pipeline::NonlocalAmplitudeFit& fit) {
   const fitting::NonlocalAmplitude& a = fit.amplitude;
-  std::printf("\nnonlocal amplitude A = %.4g ± %.2g (%s form, %s base) from %ld creeping bins of %zu profile%s "
-              "(effective %.0f, lag-1 correlation %.2f), %d nonlocal solves\n",
-              a.value, a.standard_error, io::name_of(a.form), io::name_of(a.base), a.n_points, a.scenes.size(),
-              a.scenes.size() == 1 ? "" : "s", a.effective_points, fit.correlation, fit.evaluations);
+  if (a.ordered)
+    std::printf("\nnonlocal amplitude A_d = %.4g ± %.2g, A_o = %.4g ± %.2g (correlation %.2f)", a.value,
+                a.standard_error, *a.ordered, a.ordered_standard_error, a.correlation);
+  else
+    std::printf("\nnonlocal amplitude A = %.4g ± %.2g", a.value, a.standard_error);
+  std::printf(" (%s form, %s base) from %ld creeping bins of %zu profile%s (effective %.0f, lag-1 correlation %.2f), "
+              "%d nonlocal solves\n",
+              io::name_of(a.form), io::name_of(a.base), a.n_points, a.scenes.size(), a.scenes.size() == 1 ? "" : "s",
+              a.effective_points, fit.correlation, fit.evaluations);
   std::printf("  RMS ln(v_c/v_DEM) (in-sample) %.3f overall;", a.rms_log_velocity);
   for (std::size_t s = 0; s < fit.scene_rms.size(); ++s) std::printf(" %s %.3f", a.scenes[s].c_str(), fit.scene_rms[s]);
   std::printf("\n");
@@ -183,9 +188,11 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   pipeline::RheologyFitSettings settings;
   try {
     settings.nonlocal_form = {io::choice_named<io::NonlocalForm>(options.nonlocal_form),
-                              io::choice_named<io::FluidityBase>(options.fluidity_base)};
+                              io::choice_named<io::FluidityBase>(options.fluidity_base),
+                              fitting::amplitude_order_form_named(options.amplitude_form)};
   } catch (const Error& e) {
-    throw Error(std::string("fit: --nonlocal-form / --fluidity-base: ") + e.what(), ErrorKind::bad_input);
+    throw Error(std::string("fit: --nonlocal-form / --fluidity-base / --nonlocal-amplitude-form: ") + e.what(),
+                ErrorKind::bad_input);
   }
   FitOptions& fit_options = settings.fit;
   fit_options.shared = parse_shared_parameters(options.share);
@@ -299,6 +306,9 @@ void add_fit_command(CLI::App& app, const Invocation& invocation) {
                   "The fluidity equation A is fitted with: steady or dynamic (its steady states)")
       ->capture_default_str();
   fit->add_option("--fluidity-base", o->fluidity_base, "The fluidity at the base A is fitted with: zero_flux or no_fluidity")
+      ->capture_default_str();
+  fit->add_option("--nonlocal-amplitude-form", o->amplitude_form,
+                  "uniform (one A) or linear_q6 (an A per state, interpolated in q6 like the local laws)")
       ->capture_default_str();
   fit->add_option("--order-closure", o->order_closure,
                   "The order closure's form: stress_ratio (the bulk orders where the flow's stress ratio is low) or "

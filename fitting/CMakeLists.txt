@@ -6,6 +6,7 @@ add_library(granflow_fitting
   src/friction_measure.cpp
   src/initial_guess.cpp
   src/lateral_stress_ratio.cpp
+  src/nonlocal_amplitude.cpp
   src/model_check.cpp
   src/normal_equations_residuals.cpp
   src/order_closure.cpp

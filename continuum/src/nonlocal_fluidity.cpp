@@ -26,10 +26,20 @@ Eigen::VectorXd local_fluidity(const Eigen::VectorXd& mu, const Eigen::VectorXd&
   return g;
 }
 
-Eigen::VectorXd cooperativity(const Eigen::VectorXd& mu, const std::vector<LocalRheology>& laws, double A, double d) {
+Eigen::VectorXd squared_cooperative_scale(const std::vector<LocalRheology>& laws, const NonlocalModel& model, double d) {
+  Eigen::VectorXd Ad2(Eigen::Index(laws.size()));
+  for (std::size_t c = 0; c < laws.size(); ++c) {
+    const double A = model.amplitude_at(laws[c].p.q6);
+    Ad2[Eigen::Index(c)] = A * A * d * d;
+  }
+  return Ad2;
+}
+
+Eigen::VectorXd cooperativity(const Eigen::VectorXd& mu, const std::vector<LocalRheology>& laws,
+                              const Eigen::VectorXd& Ad2) {
   Eigen::VectorXd kappa(mu.size());
   for (Eigen::Index c = 0; c < mu.size(); ++c)
-    kappa[c] = std::abs(mu[c] - laws[std::size_t(c)].p.mu_s) / (A * A * d * d);  // 1/ξ²
+    kappa[c] = std::abs(mu[c] - laws[std::size_t(c)].p.mu_s) / Ad2[c];  // 1/ξ²
   return kappa;
 }
 
@@ -53,25 +63,27 @@ FieldBoundaries fluidity_boundaries(const NonlocalModel& model) {
 
 Eigen::VectorXd fluidity_field(const MomentumBalance& problem, const Eigen::VectorXd& mu, const NonlocalModel& model,
                               const Eigen::VectorXd& g_old) {
-  const double d = problem.spec().d, rho_p = problem.spec().rho_p, Ad2 = model.amplitude * model.amplitude * d * d;
+  const double d = problem.spec().d, rho_p = problem.spec().rho_p;
   const std::vector<LocalRheology>& laws = problem.spec().cell_laws;
   const Eigen::VectorXd& P = problem.pressure().at_cells;
   const FieldBoundaries sides = fluidity_boundaries(model);
-  if (model.amplitude == 0.0) return local_fluidity(mu, P, laws, d, rho_p);  // ξ = 0: g = g_loc, both forms
+  if (model.is_local()) return local_fluidity(mu, P, laws, d, rho_p);  // ξ = 0: g = g_loc, both forms
+  const Eigen::VectorXd Ad2 = squared_cooperative_scale(laws, model, d);
   if (model.form == io::NonlocalForm::steady) {
-    const Eigen::VectorXd kappa = cooperativity(mu, laws, model.amplitude, d);
+    const Eigen::VectorXd kappa = cooperativity(mu, laws, Ad2);
     if (!(kappa.maxCoeff() > 0.0))
       throw Error("nonlocal fluidity: the stress ratio equals μs everywhere; no screening length is finite",
                   ErrorKind::no_solution);
     return ScreenedPoisson(problem.grid(), kappa, sides).solve(local_fluidity(mu, P, laws, d, rho_p));
   }
   // dynamic: −A²d²∇²g + (c g_old + (μs − μ)⁺) g = (μ − μs)⁺ g_old, as −∇²g + κ (g − s) = 0
+  // (A of each cell: the pointwise form divided by the cell's A²d²)
   const Eigen::VectorXd c = fluidity_saturation(mu, P, laws, d, rho_p);
   Eigen::VectorXd kappa(mu.size()), s(mu.size());
   for (Eigen::Index i = 0; i < mu.size(); ++i) {
     const double excess = mu[i] - laws[std::size_t(i)].p.mu_s;
     const double damping = c[i] * g_old[i] + std::max(-excess, 0.0);
-    kappa[i] = damping > 0.0 ? damping / Ad2 : 1.0 / Ad2;  // a cell without load: screened, no source
+    kappa[i] = damping > 0.0 ? damping / Ad2[i] : 1.0 / Ad2[i];  // a cell without load: screened, no source
     s[i] = damping > 0.0 ? std::max(excess, 0.0) * g_old[i] / damping : 0.0;
   }
   return ScreenedPoisson(problem.grid(), kappa, sides).solve(s);

@@ -41,7 +41,7 @@ struct CoupledProblem {
     problem.residual(u.data(), momentum.data());
     const auto& s = problem.spec();
     const auto& grid = problem.grid();
-    const double Ad2 = model.amplitude * model.amplitude * s.d * s.d;
+    const Eigen::VectorXd Ad2 = squared_cooperative_scale(s.cell_laws, model, s.d);
     // Σ_f T_f (g_c − g_f), the field solver's two-point fluxes and boundary conditions
     Eigen::VectorXd flux = Eigen::VectorXd::Zero(cells());
     for_each_field_face(grid, fluidity_boundaries(model), [&](int c, int neighbour, double T, double value) {
@@ -53,8 +53,8 @@ struct CoupledProblem {
         // r_c / (ρp φ_c g sin β): the momentum balance per local weight
         f[2 * c] = momentum[c] / (s.rho_p * problem.phi()[c] * s.g_sin);
         // (Σ_f T_f (g_c − g_f) + κ_c A_c Δ_c) per cell area, scaled
-        const double kappa = std::abs(mu[c] - s.cell_laws[std::size_t(c)].p.mu_s) / Ad2;
-        f[2 * c + 1] = (flux[c] / (grid.dy(j) * grid.dz(k)) + kappa * excess[c]) / (g_scale * (kappa + 1.0 / Ad2));
+        const double kappa = std::abs(mu[c] - s.cell_laws[std::size_t(c)].p.mu_s) / Ad2[c];
+        f[2 * c + 1] = (flux[c] / (grid.dy(j) * grid.dz(k)) + kappa * excess[c]) / (g_scale * (kappa + 1.0 / Ad2[c]));
       }
     }
   }

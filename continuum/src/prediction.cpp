@@ -594,6 +594,7 @@ void write_field(const SteadySolve& s, const FullSection& full, const CellDiagno
   a["phi_iterations"] = result.stats.phi_iterations;
   a["nonlocal_iterations"] = result.nonlocal_iterations;
   a["nonlocal_amplitude"] = result.nonlocal_amplitude;
+  if (std::isfinite(result.nonlocal_amplitude_ordered)) a["nonlocal_amplitude_ordered"] = result.nonlocal_amplitude_ordered;
   if (result.outcome == Outcome::local_model_breakdown) {
     a["breakdown_faces"] = result.breakdown.faces;
     a["breakdown_y"] = result.breakdown.y;
@@ -676,11 +677,13 @@ LocalSteadyState solve_local(const io::Scene& scene, const fitting::Rheology& rh
 // The nonlocal rheology from the local steady state, at its height (nonlocal_fluidity.hpp); a
 // static bed stays static (no cell flows, g = 0), and so does a layer whose dynamic-form fluidity
 // falls to its rest state (below the stopping height).
-void relax_to_nonlocal(SteadySolve& s, double amplitude, const ContinuationOptions& copt, Prediction& result) {
-  result.nonlocal_amplitude = amplitude;
-  if (result.outcome == Outcome::static_bed) return;
+void relax_to_nonlocal(SteadySolve& s, const ContinuationOptions& copt, Prediction& result) {
   const io::ContinuumSpec& cs = s.scene.continuum;
-  const NonlocalModel model{amplitude, cs.nonlocal_form, cs.fluidity_base};
+  const NonlocalModel model{cs.nonlocal_amplitude.value_or(fitting::kGlassBeadAmplitude), cs.nonlocal_amplitude_ordered,
+                            s.rheology.disordered.q6, s.rheology.ordered.q6, cs.nonlocal_form, cs.fluidity_base};
+  result.nonlocal_amplitude = model.amplitude;
+  result.nonlocal_amplitude_ordered = model.ordered_amplitude.value_or(NAN);
+  if (result.outcome == Outcome::static_bed) return;
   const NonlocalResult nonlocal = cs.nonlocal_solver == io::NonlocalSolver::newton
                                       ? solve_nonlocal_newton(s.reduced, s.u, model, copt, result.stats)
                                       : relax_to_nonlocal(s.reduced, s.u, model, copt, result.stats);
@@ -768,8 +771,7 @@ SolvedForOrder solve_for_order(const io::Scene& scene, const fitting::Rheology& 
                        result.regularisation, result.regularisation_flow_rate_change,
                        result.regularisation_limited_by, local.s.wall_rows};
   if (scene.continuum.rheology == io::RheologyModel::nonlocal)
-    relax_to_nonlocal(local.s, scene.continuum.nonlocal_amplitude.value_or(fitting::kGlassBeadAmplitude), local.copt,
-                      result);
+    relax_to_nonlocal(local.s, local.copt, result);
   finish(local.s, result);
   return {std::move(result), std::move(solved)};
 }
@@ -894,16 +896,17 @@ NonlocalPredictions::NonlocalPredictions(const io::Scene& scene, const fitting::
   inputs_->local.emplace(solve_local(inputs_->scene, inputs_->rheology, inputs_->q6, {}));
 }
 
-Prediction NonlocalPredictions::at(double amplitude) const {
+Prediction NonlocalPredictions::at(double amplitude, std::optional<double> ordered_amplitude) const {
   const auto start = std::chrono::steady_clock::now();
   io::Scene scene = inputs_->scene;
   scene.continuum.nonlocal_amplitude = amplitude;
+  scene.continuum.nonlocal_amplitude_ordered = ordered_amplitude;
   const LocalSteadyState& local = *inputs_->local;
   SteadySolve s{scene,         local.s.rheology, local.s.q6, local.s.p,       local.s.reduction, local.s.height_from_count,
                 local.s.particle_volume, local.s.H, local.s.section, local.s.reduced, local.s.u, local.s.phi, {}, {},
                 local.s.wall_rows};
   Prediction result = local.result;
-  relax_to_nonlocal(s, amplitude, local.copt, result);
+  relax_to_nonlocal(s, local.copt, result);
   finish(s, result);
   record_run_time(local.run_time_seconds + seconds_since(start), result);
   return result;

@@ -228,6 +228,13 @@ void read_nonlocal_amplitude(const json& root, const Reader& r, RheologyFile& fi
   choice("form", a.form);
   choice("base", a.base);
   if (c.contains("stderr")) a.standard_error = r.number_or_null(c["stderr"], "nonlocal.stderr");
+  if (c.contains("ordered_amplitude")) {
+    a.ordered = r.number(c["ordered_amplitude"], "nonlocal.ordered_amplitude");
+    if (!(*a.ordered > 0.0 && *a.ordered <= 10.0)) r.fail("nonlocal.ordered_amplitude", "must be in (0, 10]");
+    if (c.contains("ordered_stderr"))
+      a.ordered_standard_error = r.number_or_null(c["ordered_stderr"], "nonlocal.ordered_stderr");
+    if (c.contains("correlation")) a.correlation = r.number_or_null(c["correlation"], "nonlocal.correlation");
+  }
   if (c.contains("n_points")) a.n_points = r.count(c["n_points"], "nonlocal.n_points");
   if (c.contains("effective_points")) a.effective_points = r.number(c["effective_points"], "nonlocal.effective_points");
   if (c.contains("rms_log_velocity")) a.rms_log_velocity = r.number(c["rms_log_velocity"], "nonlocal.rms_log_velocity");
@@ -236,14 +243,21 @@ void read_nonlocal_amplitude(const json& root, const Reader& r, RheologyFile& fi
 }
 
 json write_nonlocal_amplitude(const NonlocalAmplitude& a) {
-  return {{"amplitude", a.value},
-          {"form", io::name_of(a.form)},
-          {"base", io::name_of(a.base)},
-          {"stderr", std::isfinite(a.standard_error) ? json(a.standard_error) : json(nullptr)},
-          {"n_points", a.n_points},
-          {"effective_points", a.effective_points},
-          {"rms_log_velocity", a.rms_log_velocity},
-          {"scenes", a.scenes}};
+  auto number_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  json c = {{"amplitude", a.value},
+            {"form", io::name_of(a.form)},
+            {"base", io::name_of(a.base)},
+            {"stderr", number_or_null(a.standard_error)},
+            {"n_points", a.n_points},
+            {"effective_points", a.effective_points},
+            {"rms_log_velocity", a.rms_log_velocity},
+            {"scenes", a.scenes}};
+  if (a.ordered) {
+    c["ordered_amplitude"] = *a.ordered;
+    c["ordered_stderr"] = number_or_null(a.ordered_standard_error);
+    c["correlation"] = number_or_null(a.correlation);
+  }
+  return c;
 }
 
 // "wall_lateral_stress": the lateral stress ratio's four parameters and their covariance, the I
@@ -380,7 +394,7 @@ io::Scene continuum_scene(const RheologyFile& file, const io::Scene& particle_sc
   scene.channel.wall_friction =
       continuum_wall_friction(file, particle_scene.channel.wall_friction, particle_scene.continuum.wall_law);
   const io::ContinuumSpec& cs = particle_scene.continuum;
-  if (cs.nonlocal_amplitude || !file.nonlocal_amplitude) return scene;
+  if (cs.nonlocal_amplitude || cs.nonlocal_amplitude_ordered || !file.nonlocal_amplitude) return scene;
   const NonlocalAmplitude& a = *file.nonlocal_amplitude;
   if (cs.rheology == io::RheologyModel::nonlocal && (cs.nonlocal_form != a.form || cs.fluidity_base != a.base))
     throw Error(file.source + ": nonlocal.amplitude was fitted with nonlocal_form = " + io::name_of(a.form) +
@@ -390,6 +404,7 @@ io::Scene continuum_scene(const RheologyFile& file, const io::Scene& particle_sc
                     io::name_of(cs.nonlocal_form) + " --fluidity-base " + io::name_of(cs.fluidity_base),
                 ErrorKind::bad_input);
   scene.continuum.nonlocal_amplitude = a.value;
+  scene.continuum.nonlocal_amplitude_ordered = a.ordered;
   return scene;
 }
 

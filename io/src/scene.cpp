@@ -174,6 +174,7 @@ void for_each_key(Scene& s, Visitor&& v) {
   v.choice("continuum", "breakdown", n.breakdown);
   v.choice("continuum", "rheology", n.rheology);
   v.optional_number("continuum", "nonlocal_amplitude", n.nonlocal_amplitude, Range{0.0, 10.0, true, false});
+  v.optional_number("continuum", "nonlocal_amplitude_ordered", n.nonlocal_amplitude_ordered, Range{0.0, 10.0, true, false});
   v.choice("continuum", "nonlocal_form", n.nonlocal_form);
   v.choice("continuum", "fluidity_base", n.fluidity_base);
   v.choice("continuum", "nonlocal_solver", n.nonlocal_solver);

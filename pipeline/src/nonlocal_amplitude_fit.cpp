@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
+
+#include <Eigen/LU>
 
 #include "granflow/continuum/bilinear_interpolation.hpp"
 #include "granflow/continuum/prediction.hpp"
@@ -27,36 +30,48 @@ struct TailToFit {
   continuum::NonlocalPredictions predictions;
 };
 
-// r_b(ln A) of one profile and its derivative (see the header); counts the evaluations.
+// r_b(ln A) of one profile, or r_b(ln A_d, ln A_o), and the derivatives (see the header); counts
+// the evaluations.
 class TailResidual : public ceres::CostFunction {
  public:
-  TailResidual(const TailToFit& tail, int& evaluations, const std::function<void(const std::string&)>& progress)
-      : tail_(tail), evaluations_(evaluations), progress_(progress) {
+  TailResidual(const TailToFit& tail, int parameters, int& evaluations,
+               const std::function<void(const std::string&)>& progress)
+      : tail_(tail), parameters_(parameters), evaluations_(evaluations), progress_(progress) {
     set_num_residuals(static_cast<int>(tail.bins.size()));
-    mutable_parameter_block_sizes()->push_back(1);
+    mutable_parameter_block_sizes()->push_back(parameters);
   }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const double log_A = parameters[0][0];
+    std::vector<double> log_A(parameters[0], parameters[0] + parameters_);
     if (!residuals_at(log_A, residuals)) return false;
     if (jacobians && jacobians[0]) {
-      // central difference in ln A: dr/d ln A = (r(ln A + h) − r(ln A − h)) / 2h
-      std::vector<double> up(tail_.bins.size()), down(tail_.bins.size());
-      if (!residuals_at(log_A + kDifferenceStep, up.data()) || !residuals_at(log_A - kDifferenceStep, down.data()))
-        return false;
-      for (std::size_t b = 0; b < up.size(); ++b) jacobians[0][b] = (up[b] - down[b]) / (2.0 * kDifferenceStep);
+      // central differences in ln A: ∂r/∂ ln A_j = (r(ln A_j + h) − r(ln A_j − h)) / 2h, row-major
+      const std::size_t n = tail_.bins.size();
+      std::vector<double> up(n), down(n);
+      for (int j = 0; j < parameters_; ++j) {
+        std::vector<double> shifted = log_A;
+        shifted[std::size_t(j)] = log_A[std::size_t(j)] + kDifferenceStep;
+        if (!residuals_at(shifted, up.data())) return false;
+        shifted[std::size_t(j)] = log_A[std::size_t(j)] - kDifferenceStep;
+        if (!residuals_at(shifted, down.data())) return false;
+        for (std::size_t b = 0; b < n; ++b)
+          jacobians[0][b * std::size_t(parameters_) + std::size_t(j)] = (up[b] - down[b]) / (2.0 * kDifferenceStep);
+      }
     }
     return true;
   }
 
  private:
-  // r_b at A = e^{ln A}; false where A is outside its range or the scene has no steady state there.
-  bool residuals_at(double log_A, double* residuals) const {
-    const double A = std::exp(log_A);
-    if (!(A >= kLowestAmplitude && A <= kHighestAmplitude)) return false;
+  // r_b at A = e^{ln A} (and A_o); false where an A is outside its range or the scene has no steady
+  // state there.
+  bool residuals_at(const std::vector<double>& log_A, double* residuals) const {
+    const double A = std::exp(log_A[0]);
+    const std::optional<double> A_o = parameters_ == 2 ? std::optional<double>(std::exp(log_A[1])) : std::nullopt;
+    for (double a : {A, A_o.value_or(A)})
+      if (!(a >= kLowestAmplitude && a <= kHighestAmplitude)) return false;
     ++evaluations_;
     try {
-      const io::Field field = tail_.predictions.at(A).field;
+      const io::Field field = tail_.predictions.at(A, A_o).field;
       const io::Profiles& dem = *tail_.profiles;
       const io::SectionMap& vc = field.map("vx");
       const double floor = 1e-12 * std::max(vc.maxCoeff(), 1e-300);
@@ -73,9 +88,14 @@ class TailResidual : public ceres::CostFunction {
     if (progress_) {
       double s2 = 0.0;
       for (std::size_t b = 0; b < tail_.bins.size(); ++b) s2 += residuals[b] * residuals[b];
-      char line[200];
-      std::snprintf(line, sizeof line, "nonlocal amplitude: evaluation %d, A = %.4f, %s: RMS ln(v_c/v_DEM) %.3f",
-                    evaluations_, A, std::filesystem::path(tail_.source).stem().c_str(),
+      char amplitudes[64];
+      if (A_o)
+        std::snprintf(amplitudes, sizeof amplitudes, "A_d = %.4f, A_o = %.4f", A, *A_o);
+      else
+        std::snprintf(amplitudes, sizeof amplitudes, "A = %.4f", A);
+      char line[240];
+      std::snprintf(line, sizeof line, "nonlocal amplitude: evaluation %d, %s, %s: RMS ln(v_c/v_DEM) %.3f", evaluations_,
+                    amplitudes, std::filesystem::path(tail_.source).stem().c_str(),
                     std::sqrt(s2 / double(tail_.bins.size())));
       progress_(line);
     }
@@ -83,6 +103,7 @@ class TailResidual : public ceres::CostFunction {
   }
 
   const TailToFit& tail_;
+  int parameters_;
   int& evaluations_;
   const std::function<void(const std::string&)>& progress_;
 };
@@ -149,12 +170,13 @@ std::optional<NonlocalAmplitudeFit> fit_nonlocal_amplitude(const std::vector<con
   }
   if (tails.empty()) return std::nullopt;
 
-  // The fit: one residual block per profile, A shared.
+  // The fit: one residual block per profile, A (or A_d, A_o) shared.
   NonlocalAmplitudeFit fit;
-  double log_A = std::log(fitting::kGlassBeadAmplitude);
+  const int m = form.amplitude == fitting::AmplitudeOrderForm::linear_q6 ? 2 : 1;
+  std::vector<double> log_A(std::size_t(m), std::log(fitting::kGlassBeadAmplitude));
   ceres::Problem problem;
   for (const auto& tail : tails)
-    problem.AddResidualBlock(new TailResidual(*tail, fit.evaluations, progress), nullptr, &log_A);
+    problem.AddResidualBlock(new TailResidual(*tail, m, fit.evaluations, progress), nullptr, log_A.data());
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = 30;
@@ -167,13 +189,16 @@ std::optional<NonlocalAmplitudeFit> fit_nonlocal_amplitude(const std::vector<con
   if (!summary.IsSolutionUsable())
     throw Error("nonlocal amplitude fit: " + summary.message, ErrorKind::no_solution);
 
-  // Residuals and Jacobian ∂r/∂ln A at A, then σ_A = A σ_lnA from the scatter and the bins' correlation.
-  const double A = std::exp(log_A);
+  // Residuals and Jacobian ∂r/∂ln A at the fit, then the covariance of ln A from the scatter and
+  // the bins' correlation, σ_A = A σ_lnA.
   std::vector<double> r;
   ceres::CRSMatrix J;
   problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, &r, nullptr, &J);
-  double jtj = 0.0;
-  for (double v : J.values) jtj += v * v;
+  Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(m, m);
+  for (int row = 0; row < J.num_rows; ++row)
+    for (int a = J.rows[std::size_t(row)]; a < J.rows[std::size_t(row) + 1]; ++a)
+      for (int b = J.rows[std::size_t(row)]; b < J.rows[std::size_t(row) + 1]; ++b)
+        jtj(J.cols[std::size_t(a)], J.cols[std::size_t(b)]) += J.values[std::size_t(a)] * J.values[std::size_t(b)];
   double products = 0.0, squares = 0.0;
   std::size_t offset = 0;
   for (const auto& tail : tails) {
@@ -187,15 +212,24 @@ std::optional<NonlocalAmplitudeFit> fit_nonlocal_amplitude(const std::vector<con
   }
   const double n = double(r.size());
   fit.correlation = squares > 0.0 ? std::clamp(products / squares, 0.0, 0.95) : 0.0;
-  fit.amplitude.value = A;
-  fit.amplitude.form = form.form;
-  fit.amplitude.base = form.base;
-  fit.amplitude.n_points = static_cast<long>(r.size());
-  fit.amplitude.effective_points = n * (1.0 - fit.correlation) / (1.0 + fit.correlation);
-  fit.amplitude.rms_log_velocity = std::sqrt(squares / n);
-  const double s2 = squares / (n - 1.0);
-  fit.amplitude.standard_error =
-      jtj > 0.0 && n > 1.0 ? A * std::sqrt(s2 / jtj * n / fit.amplitude.effective_points) : std::nan("");
+  fitting::NonlocalAmplitude& a = fit.amplitude;
+  a.value = std::exp(log_A[0]);
+  if (m == 2) a.ordered = std::exp(log_A[1]);
+  a.form = form.form;
+  a.base = form.base;
+  a.n_points = static_cast<long>(r.size());
+  a.effective_points = n * (1.0 - fit.correlation) / (1.0 + fit.correlation);
+  a.rms_log_velocity = std::sqrt(squares / n);
+  //   cov(ln A) = s² (JᵀJ)⁻¹ n/n_eff,   s² = Σ r²/(n − m)
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
+  if (n > double(m) && lu.isInvertible()) {
+    const Eigen::MatrixXd covariance = squares / (n - double(m)) * lu.inverse() * (n / a.effective_points);
+    a.standard_error = a.value * std::sqrt(covariance(0, 0));
+    if (m == 2) {
+      a.ordered_standard_error = *a.ordered * std::sqrt(covariance(1, 1));
+      a.correlation = covariance(0, 1) / std::sqrt(covariance(0, 0) * covariance(1, 1));
+    }
+  }
   return fit;
 }
 

@@ -85,11 +85,16 @@ std::vector<Slot> slots_of(const BandInputs& in) {
       const double se = f.order_closure_fit.standard_error[std::size_t(i)];
       if (std::isfinite(se) && se > 0.0) slots.push_back({Group::closure, i, false, se});
     }
-  // A, where the prediction is nonlocal with the file's fitted A (a scene's own A has no error)
+  // A (index 0; A_d with an A per state, and A_o index 1), where the prediction is nonlocal with the
+  // file's fitted A (a scene's own A has no error)
   const io::ContinuumSpec& cs = in.scene.continuum;
-  if (cs.rheology == io::RheologyModel::nonlocal && !cs.nonlocal_amplitude && f.nonlocal_amplitude &&
-      std::isfinite(f.nonlocal_amplitude->standard_error) && f.nonlocal_amplitude->standard_error > 0.0)
-    slots.push_back({Group::nonlocal_amplitude, 0, false, f.nonlocal_amplitude->standard_error});
+  if (cs.rheology == io::RheologyModel::nonlocal && !cs.nonlocal_amplitude && !cs.nonlocal_amplitude_ordered &&
+      f.nonlocal_amplitude) {
+    const fitting::NonlocalAmplitude& a = *f.nonlocal_amplitude;
+    if (has_error(a.standard_error)) slots.push_back({Group::nonlocal_amplitude, 0, false, a.standard_error});
+    if (a.ordered && has_error(a.ordered_standard_error))
+      slots.push_back({Group::nonlocal_amplitude, 1, false, a.ordered_standard_error});
+  }
   return slots;
 }
 
@@ -112,6 +117,10 @@ double covariance(const fitting::RheologyFile& f, const Slot& a, const Slot& b) 
   }
   if (a.group == Group::lateral_stress && b.group == Group::lateral_stress)
     return f.rheology.lateral_stress_ratio->covariance(a.index, b.index);
+  if (a.group == Group::nonlocal_amplitude && b.group == Group::nonlocal_amplitude && a.index != b.index) {
+    const double c = f.nonlocal_amplitude->correlation;  // of ln A_d and ln A_o: of A_d and A_o to first order
+    return std::isfinite(c) ? ss * c : 0.0;
+  }
   return a.group == b.group ? ss : 0.0;  // the wall ratio, f, A, with themselves; groups are uncorrelated
 }
 
@@ -134,7 +143,7 @@ fitting::RheologyFile moved(const fitting::RheologyFile& f, const std::vector<Sl
       law.k[std::size_t(slot.index)] += d;
       if (law.form == fitting::LateralStressForm::linear_I) law.k[std::size_t(slot.index) + 2] += d;
     } else if (slot.group == Group::nonlocal_amplitude) {
-      m.nonlocal_amplitude->value += d;
+      (slot.index == 0 ? m.nonlocal_amplitude->value : *m.nonlocal_amplitude->ordered) += d;
     } else {
       (*m.order_closure).*fitting::kOrderClosureMembers[std::size_t(slot.index)] += d;
     }

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "continuum_scenes.hpp"
+#include "granflow/continuum/nonlocal_fluidity.hpp"
 #include "granflow/continuum/validation.hpp"
 #include "granflow/fitting/rheology_file.hpp"
 #include "granflow/io/profiles_file.hpp"
@@ -178,6 +179,50 @@ TEST(Nonlocal, AmplitudeSweepIsThePredictionAtEachAmplitude) {
     EXPECT_EQ(swept.flow_rate, direct.flow_rate) << "A = " << A;
     EXPECT_EQ(swept.nonlocal_amplitude, A);
     EXPECT_EQ(swept.field.map("fluidity"), direct.field.map("fluidity"));
+  }
+}
+
+// A per state (fitting/nonlocal_amplitude.hpp): A(q6) = (1 − w) A_d + w A_o with the rheology's
+// weight w held to [0, 1].
+TEST(NonlocalModel, AmplitudeIsInterpolatedInTheOrderAndHeldBetweenTheStates) {
+  NonlocalModel m{0.6, 0.2, 0.1, 0.9, io::NonlocalForm::steady, io::FluidityBase::zero_flux};
+  EXPECT_EQ(m.amplitude_at(0.1), 0.6);
+  EXPECT_EQ(m.amplitude_at(0.9), 0.2);
+  EXPECT_NEAR(m.amplitude_at(0.5), 0.4, 1e-15);
+  EXPECT_EQ(m.amplitude_at(0.0), 0.6) << "below the disordered state's q6";
+  EXPECT_EQ(m.amplitude_at(1.0), 0.2) << "above the ordered state's q6";
+  EXPECT_FALSE(m.is_local());
+  m.ordered_amplitude.reset();
+  EXPECT_EQ(m.amplitude_at(0.9), 0.6) << "without A_o, A is uniform";
+}
+
+// On a section whose q6 varies between the states, equal amplitudes are the uniform A bit for bit;
+// a map at one state's q6 is that state's A everywhere, the other state's A unused.
+TEST(Nonlocal, AmplitudePerStateIsEachStatesAmplitudeWhereTheOrderIsPure) {
+  const fitting::Rheology r = testing::table_one();
+  io::Scene section = testing::channel_scene(12.0, 26.0, "coulomb", 0.3, 16, 12);
+  section.continuum.rheology = io::RheologyModel::nonlocal;
+  io::SectionMap order(16, 12);
+  for (int j = 0; j < 16; ++j)
+    for (int k = 0; k < 12; ++k) order(j, k) = 0.5 + 0.4 * std::sin(0.7 * j + 1.3 * k);
+  const double w = section.channel.width;
+  const Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(16, 0.0, 12.0), z = Eigen::VectorXd::LinSpaced(12, -0.5 * w, 0.5 * w);
+  auto at = [&](const Q6Source& q6, double A, std::optional<double> A_o) {
+    io::Scene s = section;
+    s.continuum.nonlocal_amplitude = A;
+    s.continuum.nonlocal_amplitude_ordered = A_o;
+    return predict(s, r, q6);
+  };
+  const Q6Source varying = q6_from_map(y, z, order, "a q6 between 0.1 and 0.9");
+  const Prediction uniform = at(varying, 0.5, std::nullopt), equal = at(varying, 0.5, 0.5);
+  EXPECT_EQ(equal.field.map("vx"), uniform.field.map("vx"));
+  EXPECT_EQ(equal.nonlocal_amplitude_ordered, 0.5);
+  EXPECT_TRUE(std::isnan(uniform.nonlocal_amplitude_ordered));
+  const Prediction mixed = at(varying, 0.5, 0.2);
+  EXPECT_NE(mixed.flow_rate, uniform.flow_rate) << "the ordered cells take another A";
+  for (const auto& [q6, A] : {std::pair{r.disordered.q6, 0.5}, std::pair{r.ordered.q6, 0.2}}) {
+    const Q6Source pure = uniform_q6(q6);
+    EXPECT_EQ(at(pure, 0.5, 0.2).field.map("vx"), at(pure, A, std::nullopt).field.map("vx")) << "q6 = " << q6;
   }
 }
 

@@ -222,6 +222,35 @@ TEST(RheologyFile, NonlocalAmplitudeRoundTripsAndIsTheDefaultOfAScene) {
             "r.json: nonlocal.form 'quick' is not one of steady, dynamic");
 }
 
+// An A per state: both amplitudes, their errors and correlation round-trip; a scene takes both
+// from the file, or both from itself (its A alone is uniform); a bad ordered A is named.
+TEST(RheologyFile, AmplitudePerStateRoundTripsAndASceneTakesBothOrNeither) {
+  RheologyFile file = read_rheology_file(kTable1);
+  NonlocalAmplitude a;
+  a.value = 0.6;
+  a.ordered = 0.25;
+  a.standard_error = 0.05;
+  a.ordered_standard_error = 0.03;
+  a.correlation = -0.4;
+  file.nonlocal_amplitude = a;
+  const RheologyFile back = parse_rheology(rheology_to_json(file), "r.json");
+  ASSERT_TRUE(back.nonlocal_amplitude && back.nonlocal_amplitude->ordered);
+  EXPECT_DOUBLE_EQ(*back.nonlocal_amplitude->ordered, 0.25);
+  EXPECT_DOUBLE_EQ(back.nonlocal_amplitude->ordered_standard_error, 0.03);
+  EXPECT_DOUBLE_EQ(back.nonlocal_amplitude->correlation, -0.4);
+  const io::Scene bare = io::parse_scene("[channel]\nwall_friction = 0.1\n", "s.toml");
+  const io::ContinuumSpec from_file = continuum_scene(back, bare).continuum;
+  EXPECT_EQ(from_file.nonlocal_amplitude, 0.6);
+  EXPECT_EQ(from_file.nonlocal_amplitude_ordered, 0.25);
+  const io::ContinuumSpec own =
+      continuum_scene(back, io::parse_scene("[continuum]\nnonlocal_amplitude = 0.3\n", "s.toml")).continuum;
+  EXPECT_EQ(own.nonlocal_amplitude, 0.3);
+  EXPECT_FALSE(own.nonlocal_amplitude_ordered.has_value()) << "the scene's A is uniform";
+  std::string text = rheology_to_json(read_rheology_file(kTable1));
+  text.insert(text.rfind('}'), R"(, "nonlocal": {"amplitude": 0.5, "ordered_amplitude": 11})");
+  EXPECT_EQ(parse_error(text), "r.json: nonlocal.ordered_amplitude must be in (0, 10]");
+}
+
 // The file's A belongs to the fluidity equation it was fitted with: a nonlocal scene that asks
 // for another form or base and sets no A of its own is refused, naming both and the way out.
 TEST(RheologyFile, NonlocalAmplitudeOfAnotherFormIsRefused) {

@@ -96,6 +96,37 @@ TEST(NonlocalAmplitudeFit, RecoversTheAmplitudeThatMadeTheTail) {
   EXPECT_GT(dynamic->amplitude.rms_log_velocity, fit->amplitude.rms_log_velocity);
 }
 
+// An A per state from a tail made with A_d = 0.8, A_o = 0.3 on the scene's own q6 map (its bed's
+// columns run from q6 0.2 at the centre to 0.9 beside the walls): the fit recovers both, and the
+// uniform fit of the same tail does not describe it.
+TEST(NonlocalAmplitudeFit, RecoversTheAmplitudeOfEachState) {
+  constexpr double kDisordered = 0.8, kOrdered = 0.3;
+  io::Profiles p = shipped_bed();
+  const continuum::Q6Source q6 = continuum::q6_from_profile_map(p);
+  const continuum::NonlocalPredictions sweep(fitting::continuum_scene(shipped_fit(), p.scene),
+                                             shipped_fit().rheology, q6);
+  const io::Field made = sweep.at(kDisordered, kOrdered).field;
+  io::SectionMap& v = p.mean.at("vx");
+  for (Eigen::Index i = 0; i < v.rows(); ++i)
+    for (Eigen::Index k = 0; k < v.cols(); ++k)
+      v(i, k) = continuum::bilinear_interpolation(made.y, made.z, made.map("vx"), p.y[i], p.z[k]);
+  p.std.at("vx") = 1e-3 * v;
+
+  NonlocalFitForm per_state;
+  per_state.amplitude = fitting::AmplitudeOrderForm::linear_q6;
+  const std::optional<NonlocalAmplitudeFit> fit = fit_nonlocal_amplitude({&p}, {"made.h5"}, shipped_fit(), per_state);
+  ASSERT_TRUE(fit.has_value() && fit->amplitude.ordered.has_value());
+  EXPECT_NEAR(fit->amplitude.value, kDisordered, 1e-2 * kDisordered);
+  EXPECT_NEAR(*fit->amplitude.ordered, kOrdered, 1e-2 * kOrdered);
+  EXPECT_LT(fit->amplitude.rms_log_velocity, 1e-2);
+  EXPECT_TRUE(std::isfinite(fit->amplitude.ordered_standard_error));
+  EXPECT_LE(std::abs(fit->amplitude.correlation), 1.0);
+  const std::optional<NonlocalAmplitudeFit> uniform = fit_nonlocal_amplitude({&p}, {"made.h5"}, shipped_fit());
+  ASSERT_TRUE(uniform.has_value());
+  EXPECT_FALSE(uniform->amplitude.ordered.has_value());
+  EXPECT_GT(uniform->amplitude.rms_log_velocity, 10.0 * fit->amplitude.rms_log_velocity);
+}
+
 TEST(NonlocalAmplitudeFit, NoProfileWithABedGivesNoAmplitude) {
   const io::Profiles sheared = testing::synthetic_profiles();
   EXPECT_FALSE(fit_nonlocal_amplitude({&sheared}, {"sheared.h5"}, shipped_fit()).has_value());

@@ -39,7 +39,9 @@
 // I = γ̇ d/√(P/ρp) has no bound there and φ(I) would not be the dense law's; the height is the
 // local one's too.
 #include <Eigen/Core>
+#include <algorithm>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "granflow/continuum/continuation.hpp"
@@ -55,19 +57,36 @@ namespace granflow::continuum {
 Eigen::VectorXd local_fluidity(const Eigen::VectorXd& mu, const Eigen::VectorXd& P, const std::vector<LocalRheology>& laws,
                                double d, double rho_p);
 
-// κ = |μ − μs|/(A d)² per cell.
-Eigen::VectorXd cooperativity(const Eigen::VectorXd& mu, const std::vector<LocalRheology>& laws, double A, double d);
 
 // The dynamic form's g² coefficient c per cell (0 where P ≤ 0).
 Eigen::VectorXd fluidity_saturation(const Eigen::VectorXd& mu, const Eigen::VectorXd& P,
                                     const std::vector<LocalRheology>& laws, double d, double rho_p);
 
-// What the nonlocal rheology of a scene is: A, the form and the base condition.
+// What the nonlocal rheology of a scene is: A, the form and the base condition. With an ordered
+// amplitude A_o, a cell of order q6 takes A(q6) = A_d + w (A_o − A_d), w the rheology's order
+// weight (q6 − q̄6,dis)/(q̄6,ord − q̄6,dis) clamped to [0, 1] (fitting/nonlocal_amplitude.hpp).
 struct NonlocalModel {
-  double amplitude = 0.48;
+  double amplitude = 0.48;                  // A, or A_d with an ordered amplitude
+  std::optional<double> ordered_amplitude;  // A_o
+  double q6_disordered = 0.0, q6_ordered = 1.0;  // q̄6 of the rheology's two states
   io::NonlocalForm form = io::NonlocalForm::steady;
   io::FluidityBase base = io::FluidityBase::zero_flux;
+
+  double amplitude_at(double q6) const {
+    if (!ordered_amplitude) return amplitude;
+    const double w = std::clamp((q6 - q6_disordered) / (q6_ordered - q6_disordered), 0.0, 1.0);
+    return (1.0 - w) * amplitude + w * *ordered_amplitude;  // A_d at w = 0 and A_o at w = 1 exactly
+  }
+  // ξ = 0 everywhere: g = g_loc
+  bool is_local() const { return amplitude == 0.0 && ordered_amplitude.value_or(0.0) == 0.0; }
 };
+
+// (A d)² per cell, A at the cell law's q6.
+Eigen::VectorXd squared_cooperative_scale(const std::vector<LocalRheology>& laws, const NonlocalModel& model, double d);
+
+// κ = |μ − μs|/(A d)² per cell.
+Eigen::VectorXd cooperativity(const Eigen::VectorXd& mu, const std::vector<LocalRheology>& laws,
+                              const Eigen::VectorXd& Ad2);
 
 // The fluidity's boundary conditions: ∂g/∂n = 0 on every side, or g = 0 at the base.
 FieldBoundaries fluidity_boundaries(const NonlocalModel& model);

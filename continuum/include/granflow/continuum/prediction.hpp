@@ -84,7 +84,8 @@ struct Prediction {
   std::string regularisation_limited_by;         // "" unless the solver could not go lower
   double gravity_force = 0.0, base_force = 0.0, wall_force = 0.0;  // per unit length downslope
   int nonlocal_iterations = 0;         // fixed-point iterations of the nonlocal rheology (0: local)
-  double nonlocal_amplitude = 0.0;     // the A it used (0: local)
+  double nonlocal_amplitude = 0.0;     // the A it used (0: local), A_d with an ordered one
+  double nonlocal_amplitude_ordered = NAN;  // A_o (NaN: A uniform)
   int order_passes = 0;                // flow solves of the order closure's stress_ratio form (0: q6 given)
   SolverStats stats;
   double run_time_seconds = 0.0;
@@ -99,12 +100,12 @@ Prediction predict(const io::Scene& scene, const fitting::Rheology& rheology, co
 double sliding_wall_friction(const Prediction& prediction);
 
 // The nonlocal predictions of one scene at many amplitudes A (the amplitude fit): the local steady
-// state every one of them relaxes from is solved once, on construction; at(A) is then what
-// predict() returns for the scene with the nonlocal rheology and that A.
+// state every one of them relaxes from is solved once, on construction; at(A, A_o) is then what
+// predict() returns for the scene with the nonlocal rheology, A and (if given) the ordered A_o.
 class NonlocalPredictions {
  public:
   NonlocalPredictions(const io::Scene& scene, const fitting::Rheology& rheology, const Q6Source& q6);
-  Prediction at(double amplitude) const;
+  Prediction at(double amplitude, std::optional<double> ordered_amplitude = std::nullopt) const;
 
  private:
   struct Inputs;

@@ -14,8 +14,9 @@
 // q_ordered, stress_ratio_threshold, stress_ratio_width, and from the fit stderr{...},
 // covariance [[...]], n_points, rms, scenes} (order_closure.hpp): with it, `predict` without a q6
 // map predicts the order field. Optional "nonlocal": {amplitude, and from the fit stderr,
-// n_points, effective_points, rms_log_velocity, scenes} (nonlocal_amplitude.hpp): the A of the
-// nonlocal rheology when the scene sets none. Optional "wall_lateral_stress": {form ("linear_I" | "linear_I_q6"), k0_disordered,
+// n_points, effective_points, rms_log_velocity, scenes; with an A per state also
+// ordered_amplitude, ordered_stderr and correlation, amplitude being then the disordered A}
+// (nonlocal_amplitude.hpp): the A of the nonlocal rheology when the scene sets none. Optional "wall_lateral_stress": {form ("linear_I" | "linear_I_q6"), k0_disordered,
 // k1_disordered, k0_ordered, k1_ordered, I_range [min, max], covariance [[...]], n_points, rms,
 // sliding_fraction {value, stderr, n_points, n_contact_points}} (lateral_stress_ratio.hpp): the
 // wall law of [continuum] wall_law = "lateral_stress", τw = μpw f K*(I, q6) P.

@@ -27,10 +27,15 @@
 // step would difference that noise). Each scene's local steady state is solved once
 // (continuum::NonlocalPredictions); an evaluation is one relaxation to the nonlocal state.
 //
+// With the linear_q6 form (fitting/nonlocal_amplitude.hpp) the parameters are ln A_d and ln A_o,
+// each bin's creep then coming from A interpolated in the q6 of the scene's map; the derivatives
+// are central differences in each.
+//
 // Standard error: the residuals of one column follow one exponential tail, so neighbouring bins
 // are correlated; with ρ the lag-1 correlation of residuals of vertically adjacent creeping bins
 // (0 if negative) the bins count as n_eff = n (1 − ρ)/(1 + ρ) independent ones (AR(1)):
-//   σ_A = A σ_lnA,   σ_lnA² = s² / (Jᵀ J) · n / n_eff,   s² = Σ r² / (n − 1),   J = ∂r/∂ln A.
+//   cov(ln A) = s² (Jᵀ J)⁻¹ · n / n_eff,   s² = Σ r² / (n − m),   J = ∂r/∂ln A,   σ_A = A σ_lnA,
+// m the number of amplitudes.
 #include <functional>
 #include <optional>
 #include <string>
@@ -61,10 +66,12 @@ struct NonlocalAmplitudeFit {
   int evaluations = 0;            // nonlocal relaxations
 };
 
-// Which fluidity equation A is fitted with (recorded in the result).
+// Which fluidity equation A is fitted with (recorded in the result), and whether A is one value or
+// one per state.
 struct NonlocalFitForm {
   io::NonlocalForm form = io::NonlocalForm::steady;
   io::FluidityBase base = io::FluidityBase::zero_flux;
+  fitting::AmplitudeOrderForm amplitude = fitting::AmplitudeOrderForm::uniform;
 };
 
 // The fit over the profiles with enough creeping bins (sources name them; their stems become
