@@ -41,6 +41,7 @@ struct FitCommandOptions {
   double check_tolerance = 0.1;
   int worst = 5;
   bool no_nonlocal = false;  // skip the nonlocal amplitude
+  std::vector<std::string> nonlocal_profiles;  // the beds A is fitted to (default: the inputs)
   std::string order_closure = "stress_ratio";
   std::string lateral_stress_form = "linear_I";
   std::string nonlocal_form = "steady", fluidity_base = "zero_flux", amplitude_form = "uniform";
@@ -182,6 +183,7 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   require(options.variance_pool >= 1, "--variance-pool must be >= 1 (got " + std::to_string(options.variance_pool) + ")");
   const OrderClosureForm order_closure_form = parse_order_closure_form(options.order_closure);
   std::vector<std::string> inputs = options.inputs;
+  inputs.insert(inputs.end(), options.nonlocal_profiles.begin(), options.nonlocal_profiles.end());
   inputs.push_back(options.fallback);
   io::check_output_file(options.output_path, inputs);
   quiet_solver_logging();  // the fit reports a failed covariance itself ("no standard errors: ...")
@@ -212,6 +214,17 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   print_selection(selection, settings.rules, options.inputs.size());
   if (!options.fallback.empty()) settings.fallback = read_rheology_file(options.fallback);
   settings.fit_nonlocal_amplitude = !options.no_nonlocal;
+  // The beds A is calibrated on, when not the fitted profiles' own: steady ones only (a bed still
+  // compacting creeps faster than its steady state).
+  std::vector<io::Profiles> beds;
+  for (const std::string& path : options.nonlocal_profiles) {
+    beds.push_back(io::read_profiles(path));
+    if (beds.back().steady_state != io::SteadyState::reached)
+      throw Error("fit: --nonlocal-profiles " + path + " is not a steady state; its creep cannot calibrate A",
+                  ErrorKind::bad_input);
+  }
+  for (const io::Profiles& bed : beds) settings.creep_profiles.push_back(&bed);
+  settings.creep_sources = options.nonlocal_profiles;
   settings.order_closure_form = order_closure_form;
   try {
     settings.lateral_stress_form = lateral_stress_form_named(options.lateral_stress_form);
@@ -307,6 +320,9 @@ void add_fit_command(CLI::App& app, const Invocation& invocation) {
       ->capture_default_str();
   fit->add_option("--fluidity-base", o->fluidity_base, "The fluidity at the base A is fitted with: zero_flux or no_fluidity")
       ->capture_default_str();
+  fit->add_option("--nonlocal-profiles", o->nonlocal_profiles,
+                  "Steady profiles (HDF5) whose creeping beds A is fitted to, under the laws fitted to the inputs "
+                  "(default: the inputs' own beds)");
   fit->add_option("--nonlocal-amplitude-form", o->amplitude_form,
                   "uniform (one A) or linear_q6 (an A per state, interpolated in q6 like the local laws)")
       ->capture_default_str();

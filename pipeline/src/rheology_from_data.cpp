@@ -141,10 +141,13 @@ RheologyFitResult fit_rheology_file(const fitting::BinSelection& selection, cons
     result.file.order_closure_fit = result.order_closure->summary;
   }
   if (settings.fit_nonlocal_amplitude) {
-    std::vector<const io::Profiles*> steady;
-    for (const io::Profiles& p : data.steady_profiles) steady.push_back(&p);
-    result.nonlocal_amplitude = fit_nonlocal_amplitude(steady, data.steady_sources, result.file, settings.nonlocal_form,
-                                                       settings.progress);
+    std::vector<const io::Profiles*> beds = settings.creep_profiles;
+    std::vector<std::string> sources = settings.creep_sources;
+    if (beds.empty()) {
+      for (const io::Profiles& p : data.steady_profiles) beds.push_back(&p);
+      sources = data.steady_sources;
+    }
+    result.nonlocal_amplitude = fit_nonlocal_amplitude(beds, sources, result.file, settings.nonlocal_form, settings.progress);
     if (result.nonlocal_amplitude) result.file.nonlocal_amplitude = result.nonlocal_amplitude->amplitude;
   }
   return result;
