@@ -56,10 +56,13 @@ demo: build
 
 # The shipped fitted rheology, refitted from the shipped training profiles (data/rheology/README.md):
 # I0 and b shared by both states (Table I has them equal; the ordered bins alone do not fix them).
+# The nonlocal amplitude A is fitted to each training flow's latest steady bed: the later states
+# of data/profiles/later/ take the place of the earlier states' beds.
 TRAINING = $(sort $(wildcard data/profiles/paper_*.h5 data/profiles/height_*.h5 data/profiles/incline_*.h5))
+LATER = $(sort $(wildcard data/profiles/later/*.h5))
 rheology: build
-	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b -o data/rheology/fitted.json
-	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b --measure continuum -o data/rheology/fitted_continuum.json
+	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b -o data/rheology/fitted.json --nonlocal-profiles $(LATER)
+	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b --measure continuum -o data/rheology/fitted_continuum.json --nonlocal-profiles $(LATER)
 
 clean:
 	rm -rf $(BUILD)

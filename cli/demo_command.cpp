@@ -12,7 +12,7 @@
 //      (data/profiles/later, held out in time), and each steady profile (training and held out) with
 //      the fit to the others (pipeline/leave_one_out.hpp), once with its own q6 map and once from
 //      its scene alone (the order closure, with the prediction band); every steady scene with the
-//      nonlocal rheology beside the local one (A fitted to the training scenes' creeping beds), and
+//      nonlocal rheology beside the local one (A fitted to each training flow's latest steady bed), and
 //      leave-one-scene-out with it over the scenes with a creeping bed; and the leave-one-scene-out
 //      with the lateral stress wall law (K* and the sliding fraction fitted to the others) beside
 //      the constant ratio, with the DEM's q6 maps and from the scene alone;
@@ -216,8 +216,8 @@ std::string tail_cell(const continuum::ValidationReport& r) {
 }
 
 // The README's nonlocal tables: every steady scene, local beside nonlocal (the first `training`
-// rows are the fit's own scenes, A fitted to their creeping beds); then leave-one-scene-out over
-// the scenes with a creeping bed, rheology and A fitted to the others.
+// rows are the fit's own scenes, A fitted to each training flow's latest steady bed); then
+// leave-one-scene-out over the scenes with a creeping bed, rheology and A fitted to the others.
 std::string nonlocal_table(const std::vector<NamedValidation>& local, const std::vector<NamedValidation>& nonlocal,
                            const std::vector<const io::Profiles*>& profiles, std::size_t training,
                            const std::vector<NamedValidation>& local_loo, const std::vector<NamedValidation>& nonlocal_loo,
@@ -239,8 +239,8 @@ std::string nonlocal_table(const std::vector<NamedValidation>& local, const std:
                     100 * n.report.vx_rel_l2);
     md += line;
   }
-  md += "\nLeave-one-scene-out over the scenes with a creeping bed (all held out: the rheology, wall ratio and A fitted "
-        "to the other steady scenes, the DEM's own q6 map):\n\n"
+  md += "\nLeave-one-scene-out over the scenes with a creeping bed (all held out: the rheology and wall ratio fitted "
+        "to the other steady scenes, A to the other flows' latest steady beds, the DEM's own q6 map):\n\n"
         "| scene (held out) | A | fixed bed DEM / local / nonlocal | vx at 2, 4, 6 d below the DEM bed, DEM / nonlocal "
         "| flow-rate error local / nonlocal |\n|---|---|---|---|---|\n";
   for (std::size_t r = 0; r < nonlocal_loo.size(); ++r) {
@@ -275,7 +275,7 @@ class Demo {
         held_out_(shipped_.held_out.pointers()),
         later_(shipped_.later.pointers()),
         flows_(latest_last(shipped_.steady, later_)),
-        settings_(pipeline::shipped_fit_settings(paper_)) {}
+        settings_(pipeline::shipped_fit_settings(paper_, shipped_)) {}
 
   // 1. What the shipped training data are.
   void describe_data() {
@@ -311,7 +311,7 @@ class Demo {
     if (const auto& a = continuum_.result.file.nonlocal_amplitude)
       report_.section("", [&](std::FILE* f) {
         std::fprintf(f, "nonlocal amplitude, continuum measure: A = %.3f ± %.3f from %ld creeping bins (effective %.0f) "
-                        "of %zu training scene%s; RMS ln(v_c/v_DEM) %.3f (in-sample)\n",
+                        "of %zu bed%s (each training flow's latest steady state); RMS ln(v_c/v_DEM) %.3f (in-sample)\n",
                      a->value, a->standard_error, a->n_points, a->effective_points, a->scenes.size(),
                      a->scenes.size() == 1 ? "" : "s", a->rms_log_velocity);
       });
@@ -336,8 +336,8 @@ class Demo {
     }
     if (!later_.empty()) {
       later_rows_ = pipeline::validate_each(later_, shipped_.later.paths, file);
-      table("validation on later steady states of the shipped flows (data/profiles/later, not in any fit), "
-            "continuum-measure fit",
+      table("validation on later steady states of the shipped flows (data/profiles/later: in no rheology fit; "
+            "their creeping beds calibrate the nonlocal A), continuum-measure fit",
             later_rows_);
     }
     if (shipped_.steady.size() >= 3) {
@@ -362,7 +362,7 @@ class Demo {
   }
 
   // Every steady scene with the local and with the nonlocal rheology (its own q6 map, the
-  // continuum fit with A fitted to the training scenes' creeping beds): the fixed bed is where they
+  // continuum fit with A fitted to each training flow's latest steady bed): the fixed bed is where they
   // differ; then leave-one-scene-out over the scenes with a creeping bed.
   void validate_nonlocal(const fitting::RheologyFile& file) {
     // The local rows: the in-sample and held-out validations already made, the steady ones, in
@@ -375,8 +375,8 @@ class Demo {
         shipped_.steady, shipped_.steady_paths, [](io::Scene& s) { s.continuum.rheology = io::RheologyModel::nonlocal; });
     const std::vector<const io::Profiles*> pointers = nonlocal.pointers();
     nonlocal_rows_ = pipeline::validate_each(pointers, shipped_.steady_paths, file);
-    table("the nonlocal fluidity rheology ([continuum] rheology = \"nonlocal\", A fitted to the training scenes' "
-          "creeping beds): each steady shipped scene with its own q6 map and the continuum-measure fit",
+    table("the nonlocal fluidity rheology ([continuum] rheology = \"nonlocal\", A fitted to each training flow's "
+          "latest steady creeping bed): each steady shipped scene with its own q6 map and the continuum-measure fit",
           nonlocal_rows_);
     if (leave_one_out_dem_.empty()) return;
     for (std::size_t r = 0; r < pointers.size(); ++r)
@@ -386,7 +386,7 @@ class Demo {
     nonlocal_loo_ = pipeline::leave_one_out(pointers, shipped_.steady_paths, fitting::FrictionMeasure::continuum,
                                             with_amplitude, {}, creeping_rows_);
     table("leave-one-scene-out with the nonlocal rheology: each steady shipped scene with a creeping bed predicted with "
-          "the rheology, wall ratio and A fitted to the others, its own q6 map",
+          "the rheology and wall ratio fitted to the others, A to the other flows' latest steady beds, its own q6 map",
           nonlocal_loo_);
   }
 

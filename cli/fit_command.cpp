@@ -41,7 +41,7 @@ struct FitCommandOptions {
   double check_tolerance = 0.1;
   int worst = 5;
   bool no_nonlocal = false;  // skip the nonlocal amplitude
-  std::vector<std::string> nonlocal_profiles;  // the beds A is fitted to (default: the inputs)
+  std::vector<std::string> nonlocal_profiles;  // more beds A is fitted to
   std::string order_closure = "stress_ratio";
   std::string lateral_stress_form = "linear_I";
   std::string nonlocal_form = "steady", fluidity_base = "zero_flux", amplitude_form = "uniform";
@@ -190,11 +190,14 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   pipeline::RheologyFitSettings settings;
   try {
     settings.nonlocal_form = {io::choice_named<io::NonlocalForm>(options.nonlocal_form),
-                              io::choice_named<io::FluidityBase>(options.fluidity_base),
-                              fitting::amplitude_order_form_named(options.amplitude_form)};
+                              io::choice_named<io::FluidityBase>(options.fluidity_base)};
   } catch (const Error& e) {
-    throw Error(std::string("fit: --nonlocal-form / --fluidity-base / --nonlocal-amplitude-form: ") + e.what(),
-                ErrorKind::bad_input);
+    throw Error(std::string("fit: --nonlocal-form / --fluidity-base: ") + e.what(), ErrorKind::bad_input);
+  }
+  try {
+    settings.nonlocal_form.amplitude = fitting::amplitude_order_form_named(options.amplitude_form);
+  } catch (const Error& e) {
+    throw Error(std::string("fit: --nonlocal-amplitude-form: ") + e.what(), ErrorKind::bad_input);
   }
   FitOptions& fit_options = settings.fit;
   fit_options.shared = parse_shared_parameters(options.share);
@@ -207,15 +210,8 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   validate(options.rules);
   settings.rules = options.rules;
   settings.min_bins = fit_options.min_points;
-  const pipeline::TrainingData data =
-      pipeline::read_training_data(options.inputs, parse_friction_measure(options.measure));
-
-  const BinSelection selection = select_bins(data.bins, settings.rules);
-  print_selection(selection, settings.rules, options.inputs.size());
-  if (!options.fallback.empty()) settings.fallback = read_rheology_file(options.fallback);
-  settings.fit_nonlocal_amplitude = !options.no_nonlocal;
-  // The beds A is calibrated on, when not the fitted profiles' own: steady ones only (a bed still
-  // compacting creeps faster than its steady state).
+  // More beds to calibrate A on: steady ones only (a bed still compacting creeps faster than its
+  // steady state).
   std::vector<io::Profiles> beds;
   for (const std::string& path : options.nonlocal_profiles) {
     beds.push_back(io::read_profiles(path));
@@ -225,6 +221,13 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   }
   for (const io::Profiles& bed : beds) settings.creep_profiles.push_back(&bed);
   settings.creep_sources = options.nonlocal_profiles;
+  const pipeline::TrainingData data =
+      pipeline::read_training_data(options.inputs, parse_friction_measure(options.measure));
+
+  const BinSelection selection = select_bins(data.bins, settings.rules);
+  print_selection(selection, settings.rules, options.inputs.size());
+  if (!options.fallback.empty()) settings.fallback = read_rheology_file(options.fallback);
+  settings.fit_nonlocal_amplitude = !options.no_nonlocal;
   settings.order_closure_form = order_closure_form;
   try {
     settings.lateral_stress_form = lateral_stress_form_named(options.lateral_stress_form);
@@ -321,8 +324,8 @@ void add_fit_command(CLI::App& app, const Invocation& invocation) {
   fit->add_option("--fluidity-base", o->fluidity_base, "The fluidity at the base A is fitted with: zero_flux or no_fluidity")
       ->capture_default_str();
   fit->add_option("--nonlocal-profiles", o->nonlocal_profiles,
-                  "Steady profiles (HDF5) whose creeping beds A is fitted to, under the laws fitted to the inputs "
-                  "(default: the inputs' own beds)");
+                  "More steady profiles (HDF5) whose creeping beds A is fitted to, under the laws fitted to the inputs: "
+                  "later states of the input flows (each flow gives its latest state's bed) or other scenes");
   fit->add_option("--nonlocal-amplitude-form", o->amplitude_form,
                   "uniform (one A) or linear_q6 (an A per state, interpolated in q6 like the local laws)")
       ->capture_default_str();

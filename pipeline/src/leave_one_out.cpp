@@ -27,7 +27,15 @@ std::vector<NamedValidation> leave_one_out(const std::vector<const io::Profiles*
     std::vector<std::string> other_sources;
     for (const std::size_t r : fit_without(profiles, left_out))
       others.push_back(profiles[r]), other_sources.push_back(sources[r]);
-    const ProfilesFit fit = fit_steady_profiles(others, other_sources, measure, settings);
+    // The fold's extra creeping beds are the other flows' only: a later state of the left-out flow
+    // would calibrate A on the held-out scene itself.
+    RheologyFitSettings fold = settings;
+    fold.creep_profiles.clear();
+    fold.creep_sources.clear();
+    for (std::size_t c = 0; c < settings.creep_profiles.size(); ++c)
+      if (!io::same_flow(settings.creep_profiles[c]->scene, profiles[left_out]->scene))
+        fold.creep_profiles.push_back(settings.creep_profiles[c]), fold.creep_sources.push_back(settings.creep_sources[c]);
+    const ProfilesFit fit = fit_steady_profiles(others, other_sources, measure, fold);
     rows.push_back({std::filesystem::path(sources[left_out]).stem().string(),
                     validate_profiles_in_table(*profiles[left_out], fit.result.file, sources[left_out], options)});
   }

@@ -141,13 +141,16 @@ RheologyFitResult fit_rheology_file(const fitting::BinSelection& selection, cons
     result.file.order_closure_fit = result.order_closure->summary;
   }
   if (settings.fit_nonlocal_amplitude) {
-    std::vector<const io::Profiles*> beds = settings.creep_profiles;
-    std::vector<std::string> sources = settings.creep_sources;
-    if (beds.empty()) {
-      for (const io::Profiles& p : data.steady_profiles) beds.push_back(&p);
-      sources = data.steady_sources;
-    }
-    result.nonlocal_amplitude = fit_nonlocal_amplitude(beds, sources, result.file, settings.nonlocal_form, settings.progress);
+    // The beds: each flow's latest steady state among the inputs and the creep profiles.
+    TrainingData beds;
+    beds.steady_profiles = data.steady_profiles;
+    beds.steady_sources = data.steady_sources;
+    for (std::size_t c = 0; c < settings.creep_profiles.size(); ++c)
+      keep_if_steady(beds, *settings.creep_profiles[c], settings.creep_sources[c]);
+    std::vector<const io::Profiles*> steady;
+    for (const io::Profiles& p : beds.steady_profiles) steady.push_back(&p);
+    result.nonlocal_amplitude =
+        fit_nonlocal_amplitude(steady, beds.steady_sources, result.file, settings.nonlocal_form, settings.progress);
     if (result.nonlocal_amplitude) result.file.nonlocal_amplitude = result.nonlocal_amplitude->amplitude;
   }
   return result;

@@ -60,4 +60,14 @@ RheologyFitSettings shipped_fit_settings(const fitting::RheologyFile& paper) {
   return settings;
 }
 
+RheologyFitSettings shipped_fit_settings(const fitting::RheologyFile& paper, const ShippedData& data) {
+  RheologyFitSettings settings = shipped_fit_settings(paper);
+  for (std::size_t r = 0; r < data.later.profiles.size(); ++r)
+    if (data.later.profiles[r].steady_state == io::SteadyState::reached) {
+      settings.creep_profiles.push_back(&data.later.profiles[r]);
+      settings.creep_sources.push_back(data.later.paths[r]);
+    }
+  return settings;
+}
+
 }  // namespace granflow::pipeline

@@ -81,6 +81,17 @@ TEST(Cli, BadNonlocalFormAndSetRangeAreNamed) {
   Result fit = run("fit " GRANFLOW_SOURCE_DATA "/profiles/paper_b28_n4500_l10_mupw0.0001.h5 --nonlocal-form quick -o x.json");
   EXPECT_EQ(fit.exit_code, 1);
   EXPECT_EQ(fit.output, "granflow: fit: --nonlocal-form / --fluidity-base: 'quick' is not one of steady, dynamic\n");
+  Result amplitude = run("fit " GRANFLOW_SOURCE_DATA "/profiles/paper_b28_n4500_l10_mupw0.0001.h5 --nonlocal-amplitude-form "
+                         "steep -o x.json");
+  EXPECT_EQ(amplitude.exit_code, 1);
+  EXPECT_EQ(amplitude.output, "granflow: fit: --nonlocal-amplitude-form: nonlocal amplitude form \"steep\" is not one of "
+                              "uniform, linear_q6\n");
+  Result transient = run("fit " GRANFLOW_SOURCE_DATA "/profiles/paper_b28_n4500_l10_mupw0.0001.h5 -o x.json "
+                         "--nonlocal-profiles " GRANFLOW_SOURCE_DATA "/profiles/transient/paper_b28_n4500_l10_mupw0.1.h5");
+  EXPECT_EQ(transient.exit_code, 1);
+  EXPECT_EQ(transient.output, "granflow: fit: --nonlocal-profiles " GRANFLOW_SOURCE_DATA
+                              "/profiles/transient/paper_b28_n4500_l10_mupw0.1.h5 is not a steady state; its creep cannot "
+                              "calibrate A\n");
   Result sets = run("average " GRANFLOW_SOURCE_DATA "/runs/paper_b28_n4500_l10_mupw0.15.h5.checkpoint.h5 --sets 3- -o y.h5");
   EXPECT_EQ(sets.exit_code, 1);
   EXPECT_EQ(sets.output, "granflow: --sets must be FIRST-LAST or K, sets counted from 1 (got \"3-\")\n");

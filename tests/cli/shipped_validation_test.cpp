@@ -89,6 +89,17 @@ std::string training_profiles() {
   return joined;
 }
 
+// The later states whose beds calibrate A in `make rheology`.
+std::string later_profiles() {
+  std::vector<std::string> paths;
+  for (const auto& e : fs::directory_iterator(kData + "/profiles/later"))
+    if (e.path().extension() == ".h5") paths.push_back(e.path().string());
+  std::sort(paths.begin(), paths.end());
+  std::string joined;
+  for (const auto& p : paths) joined += " " + p;
+  return joined;
+}
+
 // Refitting the shipped training data as `make rheology` does reproduces the shipped files (their
 // rheology parameters to 1e-6, the nonlocal amplitude to its fit's tolerance).
 class ShippedFit : public ::testing::TestWithParam<const char*> {};
@@ -98,7 +109,8 @@ TEST_P(ShippedFit, IsReproducible) {
   const std::string measure = GetParam();
   const std::string shipped = kData + "/rheology/" + (measure == "invariant" ? "fitted.json" : "fitted_continuum.json");
   const auto r =
-      run_granflow("fit" + training_profiles() + " --share I0,b --measure " + measure + " -o " + dir.file("r.json"));
+      run_granflow("fit" + training_profiles() + " --share I0,b --measure " + measure + " -o " + dir.file("r.json") +
+                   " --nonlocal-profiles" + later_profiles());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream a(shipped), b(dir.file("r.json"));
   const nlohmann::json expected = nlohmann::json::parse(a), refitted = nlohmann::json::parse(b);

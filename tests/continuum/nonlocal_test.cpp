@@ -265,12 +265,13 @@ TEST(Nonlocal, CreepLowersTheFixedBedToTheDemsWithTheGlassBeadAmplitude) {
   }
 }
 
-// In-sample: the shipped A is fitted to this tail, so this checks the fit, not a prediction. The
-// targets — bed within 1 d, the tail within a factor of 2 over 6 d below the bed top — hold here
-// (measured 0.57 d; tail ratios 1.32, 1.21, 1.03).
+// In-sample: the shipped A is fitted to this tail, the μpw = 0.15 flow's latest steady state, so
+// this checks the fit, not a prediction (the held-out beds: tests/pipeline/leave_one_scene_out_test.cpp).
+// The targets — bed within 1 d, the tail within a factor of 2 over 6 d below the bed top — hold
+// here (measured 0.88 d; tail ratios 1.65, 1.32, 0.52).
 TEST(Nonlocal, FittedAmplitudeReproducesTheTailItWasFittedTo) {
   ASSERT_TRUE(shipped_fit().nonlocal_amplitude.has_value());
-  const ValidationReport r = bed_of("paper_b28_n4500_l10_mupw0.15.h5", io::RheologyModel::nonlocal);
+  const ValidationReport r = bed_of("later/paper_b28_n4500_l10_mupw0.15_sets21-25.h5", io::RheologyModel::nonlocal);
   EXPECT_LT(std::abs(r.fixed_bed_continuum - r.fixed_bed_dem), 1.0);
   for (std::size_t t = 0; t < kTailDepths.size(); ++t) {
     ASSERT_TRUE(std::isfinite(r.tail_dem[t])) << kTailDepths[t] << " d";

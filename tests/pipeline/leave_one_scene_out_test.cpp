@@ -76,7 +76,7 @@ constexpr double kNonlocalOverLocal = 0.04;  // |Q error| nonlocal − local: wo
 TEST(LeaveOneSceneOut, HeldOutCreepingBedsWithTheNonlocalRheology) {
   const ShippedData data = read_shipped_data(GRANFLOW_SOURCE_DATA);
   const auto paper = fitting::read_rheology_file(GRANFLOW_SOURCE_DATA "/rheology/mandal_khakhar_table1.json");
-  RheologyFitSettings settings = shipped_fit_settings(paper);
+  RheologyFitSettings settings = shipped_fit_settings(paper, data);
   const ProfilesSet nonlocal = with_scene_change(data.steady, data.steady_paths,
                                                  [](io::Scene& s) { s.continuum.rheology = io::RheologyModel::nonlocal; });
   const std::vector<const io::Profiles*> pointers = nonlocal.pointers();

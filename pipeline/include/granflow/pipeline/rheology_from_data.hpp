@@ -18,7 +18,8 @@
 //      q6 maps (order_closure_fit.hpp), written into the file's "order_closure" section;
 //   8. when asked, and a steady profile has a creeping bed, the nonlocal amplitude A fitted to the
 //      creep (nonlocal_amplitude_fit.hpp), written into the file's "nonlocal" section; the beds are
-//      the fitted profiles' own, or the settings' creep profiles when it names some.
+//      the latest steady state of each flow among the fitted profiles and the settings' creep
+//      profiles (a bed still compacting creeps faster than its steady state).
 // Step 2 is separate so that a front end can report the selection before the fit can fail.
 #include <array>
 #include <cstddef>
@@ -67,8 +68,8 @@ struct RheologyFitSettings {
   // step 6: the lateral stress ratio's form (one line in I: what the shipped scenes prefer out of sample)
   fitting::LateralStressForm lateral_stress_form = fitting::LateralStressForm::linear_I;
   NonlocalFitForm nonlocal_form;                  // the fluidity equation step 8 fits A with
-  // step 8's creeping beds when not empty (steady profiles, named by creep_sources), in place of
-  // the fitted profiles' own: A calibrated on other scenes' beds under the fitted laws
+  // more creeping beds for step 8 (steady profiles, named by creep_sources), under the fitted laws:
+  // later states of the fitted flows, or other scenes; of one flow only the latest state's bed
   std::vector<const io::Profiles*> creep_profiles;
   std::vector<std::string> creep_sources;
   fitting::OrderClosureForm order_closure_form = fitting::OrderClosureForm::stress_ratio;  // step 7

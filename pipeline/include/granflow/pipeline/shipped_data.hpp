@@ -1,8 +1,9 @@
 #pragma once
 // The shipped data set of a data folder: the training profiles `profiles/*.h5` (the rheology is
 // fitted to their steady ones), the held-out profiles `profiles/validation/*.h5` (in no fit), and
-// `profiles/later/*.h5`, later steady states of those flows (in no fit, and not scenes of their
-// own: a flow is one scene in leave-one-scene-out).
+// `profiles/later/*.h5`, later steady states of those flows (not scenes of their own: a flow is
+// one scene in leave-one-scene-out; their rheology is in no fit, their creeping beds calibrate the
+// nonlocal amplitude in place of the earlier states' beds of the same flows).
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -49,5 +50,8 @@ ShippedData read_shipped_data(const std::filesystem::path& data_folder);
 // takes the paper's Table I values (`paper`); I0 and b shared (Table I has them equal).
 inline constexpr std::size_t kShippedMinBins = 20;
 RheologyFitSettings shipped_fit_settings(const fitting::RheologyFile& paper);
+// The same with the steady later states of `data` as the nonlocal amplitude's extra beds (each
+// flow's latest bed calibrates A; `data` must outlive the settings).
+RheologyFitSettings shipped_fit_settings(const fitting::RheologyFile& paper, const ShippedData& data);
 
 }  // namespace granflow::pipeline
