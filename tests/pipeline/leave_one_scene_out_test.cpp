@@ -62,16 +62,17 @@ TEST(LeaveOneSceneOut, HeldOutScenesFromTheSceneAlone) {
 }
 
 // The nonlocal rheology out of sample: each steady scene with a creeping bed predicted with its own
-// q6 map and the rheology, wall ratio and A fitted to the other steady scenes (A to their tails).
-// Held-out thresholds, the measured worst beside each (`make demo`, README "The creeping bed");
-// the targets (bed within 1 d, tail within a factor of 2 over 6 d, Q no worse than local) hold on
-// the thin-bed scenes and fail on the ordered μpw = 0.1, N = 4500 one, where the tail comes out
-// too fast and the bed 2 d too low, and on μpw = 0.15, whose A from the others (0.22) is less
-// than half its own.
-constexpr double kNonlocalFixedBed = 2.25;   // |bed_c − bed_d| in d: worst 2.07 (μpw = 0.1, N = 4500), target 1
-constexpr double kNonlocalTail = 3.9;        // |ln(v_c/v_d)| 2–6 d below the bed: worst 3.58 (μpw = 0.15), target ln 2
-constexpr double kNonlocalFlowRate = 0.42;   // |Q_c − Q_d| / Q_d: worst 0.379 (μpw = 0.05)
-constexpr double kNonlocalOverLocal = 0.04;  // |Q error| nonlocal − local: worst +0.024 (μpw = 0.1, N = 4500), target ≤ 0
+// q6 map, the rheology and wall ratio fitted to the other steady scenes, and A to the other flows'
+// latest steady beds (a later state of the held-out flow left out with it). Held-out thresholds,
+// the measured worst beside each (`make demo`, README "The creeping bed"); the targets (bed within
+// 1 d, tail within a factor of 2 over 6 d, Q no worse than local) hold on β = 22°, μpw = 0.05 and
+// μpw = 0.1 with N = 3000; on the ordered μpw = 0.1, N = 4500 scene the tail holds and the bed is
+// 1.2 d low, Q one point further off than the local model's; the passing state of μpw = 0.15
+// (sets 1–4, its bed still compacting) creeps 3–40 times slower than the DEM at the steady beds' A.
+constexpr double kNonlocalFixedBed = 1.35;   // |bed_c − bed_d| in d: worst 1.21 (μpw = 0.1, N = 4500), target 1
+constexpr double kNonlocalTail = 4.0;        // |ln(v_c/v_d)| 2–6 d below the bed: worst 3.73 (μpw = 0.15 sets 1–4), target ln 2
+constexpr double kNonlocalFlowRate = 0.42;   // |Q_c − Q_d| / Q_d: worst 0.392 (μpw = 0.05)
+constexpr double kNonlocalOverLocal = 0.02;  // |Q error| nonlocal − local: worst +0.010 (μpw = 0.1, N = 4500), target ≤ 0
 
 TEST(LeaveOneSceneOut, HeldOutCreepingBedsWithTheNonlocalRheology) {
   const ShippedData data = read_shipped_data(GRANFLOW_SOURCE_DATA);
