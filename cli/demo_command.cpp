@@ -215,6 +215,20 @@ std::string tail_cell(const continuum::ValidationReport& r) {
   return cell;
 }
 
+// One held-out row of the nonlocal tables: A, the beds, the tail, the flow-rate errors.
+std::string held_out_nonlocal_row(const std::string& scene, const pipeline::ValidationRun& l,
+                                  const pipeline::ValidationRun& n) {
+  char line[400];
+  if (!l.failure.empty() || !n.failure.empty())
+    std::snprintf(line, sizeof line, "| %s | | no steady state | | |\n", scene.c_str());
+  else
+    std::snprintf(line, sizeof line, "| %s | %.2f | %.2f / %.2f / %.2f | %s | %+.1f %% / %+.1f %% |\n", scene.c_str(),
+                  n.prediction.nonlocal_amplitude, n.report.fixed_bed_dem, l.report.fixed_bed_continuum,
+                  n.report.fixed_bed_continuum, tail_cell(n.report).c_str(), 100 * l.report.flow_rate_rel_error,
+                  100 * n.report.flow_rate_rel_error);
+  return line;
+}
+
 // The README's nonlocal tables: every steady scene, local beside nonlocal (the first `training`
 // rows are the fit's own scenes, A fitted to each training flow's latest steady bed); then
 // leave-one-scene-out over the scenes with a creeping bed, rheology and A fitted to the others.
@@ -243,20 +257,22 @@ std::string nonlocal_table(const std::vector<NamedValidation>& local, const std:
         "to the other steady scenes, A to the other flows' latest steady beds, the DEM's own q6 map):\n\n"
         "| scene (held out) | A | fixed bed DEM / local / nonlocal | vx at 2, 4, 6 d below the DEM bed, DEM / nonlocal "
         "| flow-rate error local / nonlocal |\n|---|---|---|---|---|\n";
-  for (std::size_t r = 0; r < nonlocal_loo.size(); ++r) {
-    char line[400];
-    const auto& l = local_loo[loo_rows[r]].run;
-    const auto& n = nonlocal_loo[r].run;
-    const std::string scene = scene_cell(*profiles[loo_rows[r]], flows);
-    if (!l.failure.empty() || !n.failure.empty())
-      std::snprintf(line, sizeof line, "| %s | | no steady state | | |\n", scene.c_str());
-    else
-      std::snprintf(line, sizeof line, "| %s | %.2f | %.2f / %.2f / %.2f | %s | %+.1f %% / %+.1f %% |\n", scene.c_str(),
-                    n.prediction.nonlocal_amplitude, n.report.fixed_bed_dem, l.report.fixed_bed_continuum,
-                    n.report.fixed_bed_continuum, tail_cell(n.report).c_str(), 100 * l.report.flow_rate_rel_error,
-                    100 * n.report.flow_rate_rel_error);
-    md += line;
-  }
+  for (std::size_t r = 0; r < nonlocal_loo.size(); ++r)
+    md += held_out_nonlocal_row(scene_cell(*profiles[loo_rows[r]], flows), local_loo[loo_rows[r]].run, nonlocal_loo[r].run);
+  return md;
+}
+
+// The later states' rows: each flow's latest steady bed held out with its flow's fold.
+std::string later_nonlocal_table(const std::vector<NamedValidation>& local, const std::vector<NamedValidation>& nonlocal,
+                                 const std::vector<const io::Profiles*>& profiles,
+                                 const std::vector<const io::Profiles*>& flows) {
+  if (nonlocal.empty()) return "";
+  std::string md = "\nThe later steady states with a creeping bed, each predicted with its flow's fold above (held "
+                   "out: the rheology and c_w from the other scenes, A from the other flows' latest beds):\n\n"
+                   "| scene (held out) | A | fixed bed DEM / local / nonlocal | vx at 2, 4, 6 d below the DEM bed, DEM / "
+                   "nonlocal | flow-rate error local / nonlocal |\n|---|---|---|---|---|\n";
+  for (std::size_t r = 0; r < nonlocal.size(); ++r)
+    md += held_out_nonlocal_row(scene_cell(*profiles[r], flows), local[r].run, nonlocal[r].run);
   return md;
 }
 
@@ -388,6 +404,24 @@ class Demo {
     table("leave-one-scene-out with the nonlocal rheology: each steady shipped scene with a creeping bed predicted with "
           "the rheology and wall ratio fitted to the others, A to the other flows' latest steady beds, its own q6 map",
           nonlocal_loo_);
+    // The later steady states with a creeping bed, each with its flow's fold (local and nonlocal).
+    for (std::size_t r = 0; r < later_.size(); ++r) {
+      if (later_[r]->steady_state != io::SteadyState::reached ||
+          pipeline::creeping_bins(*later_[r]).size() < pipeline::kMinCreepingBins)
+        continue;
+      const std::string& path = shipped_.later.paths[r];
+      io::Profiles nonlocal_later = *later_[r];
+      nonlocal_later.scene.continuum.rheology = io::RheologyModel::nonlocal;
+      later_loo_local_.push_back(pipeline::leave_flow_out(shipped_.steady, shipped_.steady_paths, *later_[r], path,
+                                                          fitting::FrictionMeasure::continuum, settings_));
+      later_loo_nonlocal_.push_back(pipeline::leave_flow_out(pointers, shipped_.steady_paths, nonlocal_later, path,
+                                                             fitting::FrictionMeasure::continuum, with_amplitude));
+      later_loo_profiles_.push_back(later_[r]);
+    }
+    if (!later_loo_nonlocal_.empty())
+      table("the later steady states with a creeping bed, each predicted with its flow's leave-one-scene-out fit "
+            "(the nonlocal rheology; A from the other flows' latest beds)",
+            later_loo_nonlocal_);
   }
 
   // The sidewalls with the lateral stress wall law ([continuum] wall_law = "lateral_stress", K*(I)
@@ -504,7 +538,8 @@ class Demo {
                               summary_table(in_sample_, training_, held_out_rows_, held_out_, later_rows_, later_, flows_));
       replace_generated_block(options.readme_path, "nonlocal rheology",
                               nonlocal_table(local_rows_, nonlocal_rows_, shipped_.steady, steady_training_,
-                                             leave_one_out_dem_, nonlocal_loo_, creeping_rows_, flows_));
+                                             leave_one_out_dem_, nonlocal_loo_, creeping_rows_, flows_) +
+                                  later_nonlocal_table(later_loo_local_, later_loo_nonlocal_, later_loo_profiles_, flows_));
       if (!leave_one_out_closure_.empty())
         replace_generated_block(options.readme_path, "scene-alone prediction",
                                 scene_alone_table(leave_one_out_dem_, leave_one_out_closure_, shipped_.steady, flows_));
@@ -543,6 +578,9 @@ class Demo {
   const pipeline::RheologyFitSettings settings_;
   std::vector<NamedValidation> leave_one_out_dem_, leave_one_out_closure_, local_rows_, nonlocal_rows_, nonlocal_loo_;
   std::vector<std::size_t> creeping_rows_;  // of shipped_.steady, the scenes with a creeping bed
+  // the later states with a creeping bed, each with its flow's fold: local, nonlocal
+  std::vector<NamedValidation> later_loo_local_, later_loo_nonlocal_;
+  std::vector<const io::Profiles*> later_loo_profiles_;
   std::size_t steady_training_ = 0;  // of local_rows_, the fit's own scenes
   pipeline::ProfilesFit invariant_, continuum_;
   std::vector<NamedValidation> in_sample_, held_out_rows_, later_rows_;

@@ -6,11 +6,34 @@
 
 namespace granflow::pipeline {
 
-std::vector<std::size_t> fit_without(const std::vector<const io::Profiles*>& profiles, std::size_t left_out) {
+std::vector<std::size_t> fit_without(const std::vector<const io::Profiles*>& profiles, const io::Scene& flow) {
   std::vector<std::size_t> others;
   for (std::size_t r = 0; r < profiles.size(); ++r)
-    if (!io::same_flow(profiles[r]->scene, profiles[left_out]->scene)) others.push_back(r);
+    if (!io::same_flow(profiles[r]->scene, flow)) others.push_back(r);
   return others;
+}
+
+std::vector<std::size_t> fit_without(const std::vector<const io::Profiles*>& profiles, std::size_t left_out) {
+  return fit_without(profiles, profiles[left_out]->scene);
+}
+
+NamedValidation leave_flow_out(const std::vector<const io::Profiles*>& profiles, const std::vector<std::string>& sources,
+                               const io::Profiles& target, const std::string& source, fitting::FrictionMeasure measure,
+                               const RheologyFitSettings& settings, const ValidationOptions& options) {
+  std::vector<const io::Profiles*> others;
+  std::vector<std::string> other_sources;
+  for (const std::size_t r : fit_without(profiles, target.scene))
+    others.push_back(profiles[r]), other_sources.push_back(sources[r]);
+  // The fold's extra creeping beds are the other flows' only: a later state of the left-out flow
+  // would calibrate A on the held-out scene itself.
+  RheologyFitSettings fold = settings;
+  fold.creep_profiles.clear();
+  fold.creep_sources.clear();
+  for (std::size_t c = 0; c < settings.creep_profiles.size(); ++c)
+    if (!io::same_flow(settings.creep_profiles[c]->scene, target.scene))
+      fold.creep_profiles.push_back(settings.creep_profiles[c]), fold.creep_sources.push_back(settings.creep_sources[c]);
+  const ProfilesFit fit = fit_steady_profiles(others, other_sources, measure, fold);
+  return {std::filesystem::path(source).stem().string(), validate_profiles_in_table(target, fit.result.file, source, options)};
 }
 
 std::vector<NamedValidation> leave_one_out(const std::vector<const io::Profiles*>& profiles,
@@ -22,23 +45,8 @@ std::vector<NamedValidation> leave_one_out(const std::vector<const io::Profiles*
   if (rows_for.empty())
     for (std::size_t r = 0; r < profiles.size(); ++r) rows_for.push_back(r);
   std::vector<NamedValidation> rows;
-  for (const std::size_t left_out : rows_for) {
-    std::vector<const io::Profiles*> others;
-    std::vector<std::string> other_sources;
-    for (const std::size_t r : fit_without(profiles, left_out))
-      others.push_back(profiles[r]), other_sources.push_back(sources[r]);
-    // The fold's extra creeping beds are the other flows' only: a later state of the left-out flow
-    // would calibrate A on the held-out scene itself.
-    RheologyFitSettings fold = settings;
-    fold.creep_profiles.clear();
-    fold.creep_sources.clear();
-    for (std::size_t c = 0; c < settings.creep_profiles.size(); ++c)
-      if (!io::same_flow(settings.creep_profiles[c]->scene, profiles[left_out]->scene))
-        fold.creep_profiles.push_back(settings.creep_profiles[c]), fold.creep_sources.push_back(settings.creep_sources[c]);
-    const ProfilesFit fit = fit_steady_profiles(others, other_sources, measure, fold);
-    rows.push_back({std::filesystem::path(sources[left_out]).stem().string(),
-                    validate_profiles_in_table(*profiles[left_out], fit.result.file, sources[left_out], options)});
-  }
+  for (const std::size_t left_out : rows_for)
+    rows.push_back(leave_flow_out(profiles, sources, *profiles[left_out], sources[left_out], measure, settings, options));
   return rows;
 }
 

@@ -16,14 +16,23 @@ namespace granflow::pipeline {
 // another measurement of the same run), as indices in order, so that no state of the left-out
 // scene is in its fit.
 std::vector<std::size_t> fit_without(const std::vector<const io::Profiles*>& profiles, std::size_t left_out);
+std::vector<std::size_t> fit_without(const std::vector<const io::Profiles*>& profiles, const io::Scene& flow);
 
 // One row per profile, named by its file stem; sources[i] names profiles[i]. With left_out given,
 // rows only for those profiles (indices into profiles). Each is fitted to fit_without's profiles.
+// The fold's extra creeping beds (settings.creep_profiles) are the other flows' only.
 
 std::vector<NamedValidation> leave_one_out(const std::vector<const io::Profiles*>& profiles,
                                            const std::vector<std::string>& sources,
                                            fitting::FrictionMeasure measure, const RheologyFitSettings& settings,
                                            const ValidationOptions& options = {},
                                            const std::vector<std::size_t>& left_out = {});
+
+// One profile that need not be among `profiles` (a later state of one of their flows) predicted
+// with the fit to every profile not of its flow, the same fold as leave_one_out's for that flow;
+// named by source's file stem.
+NamedValidation leave_flow_out(const std::vector<const io::Profiles*>& profiles, const std::vector<std::string>& sources,
+                               const io::Profiles& target, const std::string& source, fitting::FrictionMeasure measure,
+                               const RheologyFitSettings& settings, const ValidationOptions& options = {});
 
 }  // namespace granflow::pipeline
