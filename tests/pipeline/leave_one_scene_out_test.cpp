@@ -67,12 +67,14 @@ TEST(LeaveOneSceneOut, HeldOutScenesFromTheSceneAlone) {
 // the measured worst beside each (`make demo`, README "The creeping bed"); the targets (bed within
 // 1 d, tail within a factor of 2 over 6 d, Q no worse than local) hold on β = 22°, μpw = 0.05 and
 // μpw = 0.1 with N = 3000; on the ordered μpw = 0.1, N = 4500 scene the tail holds and the bed is
-// 1.2 d low, Q one point further off than the local model's; the passing state of μpw = 0.15
-// (sets 1–4, its bed still compacting) creeps 3–40 times slower than the DEM at the steady beds' A.
+// 1.2 d low, Q one point further off than the local model's; the μpw = 0.15 flow's steady state
+// (its later sets 21–25, held out with its flow's fold) misses by as little: bed 1.1 d, tail 2.0
+// times at 2 d, Q 1.9 points; its passing state (sets 1–4, the bed still compacting) creeps 3–40
+// times slower than the DEM at the steady beds' A.
 constexpr double kNonlocalFixedBed = 1.35;   // |bed_c − bed_d| in d: worst 1.21 (μpw = 0.1, N = 4500), target 1
 constexpr double kNonlocalTail = 4.0;        // |ln(v_c/v_d)| 2–6 d below the bed: worst 3.73 (μpw = 0.15 sets 1–4), target ln 2
 constexpr double kNonlocalFlowRate = 0.42;   // |Q_c − Q_d| / Q_d: worst 0.392 (μpw = 0.05)
-constexpr double kNonlocalOverLocal = 0.02;  // |Q error| nonlocal − local: worst +0.010 (μpw = 0.1, N = 4500), target ≤ 0
+constexpr double kNonlocalOverLocal = 0.025;  // |Q error| nonlocal − local: worst +0.019 (μpw = 0.15 sets 21–25), target ≤ 0
 
 TEST(LeaveOneSceneOut, HeldOutCreepingBedsWithTheNonlocalRheology) {
   const ShippedData data = read_shipped_data(GRANFLOW_SOURCE_DATA);
@@ -85,11 +87,25 @@ TEST(LeaveOneSceneOut, HeldOutCreepingBedsWithTheNonlocalRheology) {
   for (std::size_t r = 0; r < pointers.size(); ++r)
     if (creeping_bins(*pointers[r]).size() >= kMinCreepingBins) creeping.push_back(r);
   ASSERT_GE(creeping.size(), 4u) << "μpw = 0.15, 0.1 (N = 3000 and 4500) and 0.05 have creeping beds";
-  const std::vector<NamedValidation> local =
+  std::vector<NamedValidation> local =
       leave_one_out(data.steady, data.steady_paths, fitting::FrictionMeasure::continuum, settings, {}, creeping);
   settings.fit_nonlocal_amplitude = true;
-  const std::vector<NamedValidation> rows =
+  std::vector<NamedValidation> rows =
       leave_one_out(pointers, data.steady_paths, fitting::FrictionMeasure::continuum, settings, {}, creeping);
+  // and the later steady states with a creeping bed, each with its flow's fold
+  bool later_bed = false;
+  for (std::size_t r = 0; r < data.later.profiles.size(); ++r) {
+    const io::Profiles& later = data.later.profiles[r];
+    if (later.steady_state != io::SteadyState::reached || creeping_bins(later).size() < kMinCreepingBins) continue;
+    later_bed = true;
+    io::Profiles nonlocal_later = later;
+    nonlocal_later.scene.continuum.rheology = io::RheologyModel::nonlocal;
+    local.push_back(leave_flow_out(data.steady, data.steady_paths, later, data.later.paths[r],
+                                   fitting::FrictionMeasure::continuum, shipped_fit_settings(paper, data)));
+    rows.push_back(leave_flow_out(pointers, data.steady_paths, nonlocal_later, data.later.paths[r],
+                                  fitting::FrictionMeasure::continuum, settings));
+  }
+  EXPECT_TRUE(later_bed) << "the μpw = 0.15 flow's sets 21–25 have a creeping bed";
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const std::string& name = rows[r].name;
     ASSERT_TRUE(rows[r].run.failure.empty()) << name << ": " << rows[r].run.failure;
