@@ -60,9 +60,16 @@ demo: build
 # of data/profiles/later/ take the place of the earlier states' beds.
 TRAINING = $(sort $(wildcard data/profiles/paper_*.h5 data/profiles/height_*.h5 data/profiles/incline_*.h5))
 LATER = $(sort $(wildcard data/profiles/later/*.h5))
+# Table I beside the paper from the ordered steady states away from the sidewalls: the training
+# profiles, the later states and the long runs' re-measured steady states (data/runs/), some of
+# them held-out scenes: a comparison with the paper, not a file to predict with.
+ORDERED_STATES = $(TRAINING) $(LATER) data/runs/paper_b28_n4500_l10_mupw0.1_sets7-9_remeasured.h5 \
+                 data/runs/incline_b25_n4500_l10_mupw0.0001_sets11-16.h5
 rheology: build
 	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b -o data/rheology/fitted.json --nonlocal-profiles $(LATER)
 	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b --measure continuum -o data/rheology/fitted_continuum.json --nonlocal-profiles $(LATER)
+	$(BUILD)/cli/granflow fit $(ORDERED_STATES) --share I0,b --wall-exclusion 1 --no-nonlocal -o data/rheology/ordered_states.json
+	$(BUILD)/cli/granflow fit $(ORDERED_STATES) --share I0,b --wall-exclusion 1 --no-nonlocal --measure continuum -o data/rheology/ordered_states_continuum.json
 
 clean:
 	rm -rf $(BUILD)

@@ -292,6 +292,9 @@ void add_fit_command(CLI::App& app, const Invocation& invocation) {
   fit->add_option("--surface-exclusion", o->rules.surface_exclusion,
                   "Drop bins whose centre is closer than this to the free surface")
       ->capture_default_str();
+  fit->add_option("--wall-exclusion", o->rules.wall_exclusion,
+                  "Drop bins whose centre is closer than this to a sidewall (the ordered state without its wall layers)")
+      ->capture_default_str();
   fit->add_option("--share", o->share, "Parameters fitted jointly for both states, e.g. I0,b (default: none)");
   fit->add_option("--robust", o->robust, "Robust loss: none, huber or cauchy")->capture_default_str();
   fit->add_option("--robust-scale", o->robust_scale,

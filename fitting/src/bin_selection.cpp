@@ -33,6 +33,7 @@ void validate(const SelectionRules& r) {
   need(r.I_floor >= 0.0, "the I floor must not be negative");
   need(r.base_exclusion >= 0.0, "the base exclusion distance must not be negative");
   need(r.surface_exclusion >= 0.0, "the free-surface exclusion distance must not be negative");
+  need(r.wall_exclusion >= 0.0, "the sidewall exclusion distance must not be negative");
 }
 
 BinSelection select_bins(const FitData& bins, const SelectionRules& rules) {
@@ -44,6 +45,7 @@ BinSelection select_bins(const FitData& bins, const SelectionRules& rules) {
   RuleCount still{"not flowing: I < " + number(rules.I_floor), 0};
   RuleCount base{"near the base: centre less than " + number(rules.base_exclusion) + " above y = 0", 0};
   RuleCount surface{"near the free surface: centre less than " + number(rules.surface_exclusion) + " below it", 0};
+  RuleCount wall{"near a sidewall: centre less than " + number(rules.wall_exclusion) + " from it", 0};
   RuleCount partial{"partially ordered: " + number(rules.disordered_q6_max) + " <= q6 <= " +
                         number(rules.ordered_q6_min) + " (model check only)",
                     0};
@@ -52,6 +54,7 @@ BinSelection select_bins(const FitData& bins, const SelectionRules& rules) {
     else if (!(b.I >= rules.I_floor)) ++still.count;
     else if (b.has_position() && b.height < rules.base_exclusion) ++base.count;
     else if (b.has_position() && b.depth < rules.surface_exclusion) ++surface.count;
+    else if (b.has_position() && b.wall_distance < rules.wall_exclusion) ++wall.count;
     else {
       s.flowing.push_back(b);
       if (b.q6 < rules.disordered_q6_max) s.disordered.push_back(b);
@@ -59,7 +62,7 @@ BinSelection select_bins(const FitData& bins, const SelectionRules& rules) {
       else ++partial.count;
     }
   }
-  s.dropped = {empty, still, base, surface, partial};
+  s.dropped = {empty, still, base, surface, wall, partial};
   return s;
 }
 

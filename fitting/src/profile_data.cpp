@@ -1,5 +1,6 @@
 #include "granflow/fitting/profile_data.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "granflow/io/error.hpp"
@@ -79,6 +80,7 @@ FitData profile_bins(const io::Profiles& profiles, const std::string& source, Fr
       if (continuum) bin.I = continuum->I(r, c), bin.mu = continuum->mu(r, c), bin.mu_std = continuum->mu_std(r, c);
       bin.height = profiles.y[r];  // the base is y = 0 (docs/physics.md "Walls and base")
       bin.depth = H - profiles.y[r];
+      bin.wall_distance = 0.5 * profiles.scene.channel.width - std::abs(profiles.z[c]);  // walls at z = ±W/2
       bins.push_back(std::move(bin));
     }
   }

@@ -49,7 +49,7 @@ TEST(BinSelection, EachRuleDropsExactlyItsBinsInOrder) {
   bins.push_back(bin(0.4, 1.0));               // ordered
   BinSelection s = select_bins(bins, SelectionRules{});
   EXPECT_EQ(s.total, 16u);
-  EXPECT_THAT(counts(s), ::testing::ElementsAre(2, 3, 2, 2, 3));
+  EXPECT_THAT(counts(s), ::testing::ElementsAre(2, 3, 2, 2, 0, 3));
   EXPECT_EQ(s.flowing.size(), 7u);
   ASSERT_EQ(s.disordered.size(), 2u);
   EXPECT_EQ(s.disordered[0].I, 1e-3);
@@ -58,11 +58,29 @@ TEST(BinSelection, EachRuleDropsExactlyItsBinsInOrder) {
   EXPECT_EQ(s.dropped[1].rule, "not flowing: I < 0.001");
   EXPECT_EQ(s.dropped[2].rule, "near the base: centre less than 1 above y = 0");
   EXPECT_EQ(s.dropped[3].rule, "near the free surface: centre less than 1 below it");
-  EXPECT_EQ(s.dropped[4].rule, "partially ordered: 0.2 <= q6 <= 0.93 (model check only)");
+  EXPECT_EQ(s.dropped[4].rule, "near a sidewall: centre less than 0 from it");
+  EXPECT_EQ(s.dropped[5].rule, "partially ordered: 0.2 <= q6 <= 0.93 (model check only)");
   // Every bin is accounted for once.
   std::size_t sum = s.disordered.size() + s.ordered.size();
   for (std::size_t c : counts(s)) sum += c;
   EXPECT_EQ(sum, s.total);
+}
+
+// Rule 5, off by default: with wall_exclusion = 1 the bins whose centre lies within 1 of a sidewall
+// go, the edge (distance = exclusion) is kept, and bins without a position pass.
+TEST(BinSelection, WallExclusionDropsTheWallLayers) {
+  FitBin wall = bin(0.3, 0.95, 3, 3), edge = wall, inside = wall;
+  wall.wall_distance = 0.5, edge.wall_distance = 1.0, inside.wall_distance = 2.5;
+  const FitData bins = {wall, edge, inside, bin(0.3, 0.95)};
+  EXPECT_EQ(select_bins(bins, SelectionRules{}).ordered.size(), 4u) << "no wall rule by default";
+  SelectionRules rules;
+  rules.wall_exclusion = 1.0;
+  const BinSelection s = select_bins(bins, rules);
+  EXPECT_THAT(counts(s), ::testing::ElementsAre(0, 0, 0, 0, 1, 0));
+  EXPECT_EQ(s.ordered.size(), 3u);
+  EXPECT_EQ(s.dropped[4].rule, "near a sidewall: centre less than 1 from it");
+  rules.wall_exclusion = -1.0;
+  EXPECT_THROW(select_bins(bins, rules), Error);
 }
 
 TEST(BinSelection, ThresholdsAreFlags) {
@@ -74,11 +92,11 @@ TEST(BinSelection, ThresholdsAreFlags) {
   rules.base_exclusion = 2.0;
   rules.surface_exclusion = 2.0;
   BinSelection s = select_bins(bins, rules);
-  EXPECT_THAT(counts(s), ::testing::ElementsAre(0, 1, 0, 1, 0));
+  EXPECT_THAT(counts(s), ::testing::ElementsAre(0, 1, 0, 1, 0, 0));
   EXPECT_EQ(s.disordered.size(), 1u);
   EXPECT_EQ(s.ordered.size(), 1u);
   rules.base_exclusion = 0.0, rules.surface_exclusion = 0.0, rules.I_floor = 0.0;
-  EXPECT_THAT(counts(select_bins(bins, rules)), ::testing::ElementsAre(0, 0, 0, 0, 0));
+  EXPECT_THAT(counts(select_bins(bins, rules)), ::testing::ElementsAre(0, 0, 0, 0, 0, 0));
 }
 
 TEST(BinSelection, CsvBinsWithoutStdAreDefined) {

@@ -46,6 +46,7 @@ TEST(ProfileData, BinsCarryTheFieldsAndPositions) {
   const double phi_top = p.mean["phi"](23, 3);
   const double H = 23.5 + (phi_top - 0.5 * p.mean["phi"].col(3).maxCoeff()) / phi_top;
   EXPECT_NEAR(b.depth, H - 10.5, 1e-12);
+  EXPECT_NEAR(b.wall_distance, 0.5 * p.scene.channel.width - 1.5, 1e-12) << "the sidewalls at z = ±W/2";
   EXPECT_EQ(b.where(), "p.h5 bin [10][3] (y = 10.5, z = -1.5)");
   EXPECT_EQ(b.source, "p.h5");
 }
@@ -54,7 +55,7 @@ TEST(ProfileData, SyntheticChannelIsSelectedAsDocumented) {
   BinSelection s = select_bins(profile_bins(testing::synthetic_profiles(), "p.h5"), SelectionRules{});
   std::vector<std::size_t> counts;
   for (const RuleCount& r : s.dropped) counts.push_back(r.count);
-  EXPECT_THAT(counts, ElementsAre(60, 30, 0, 10, 68));
+  EXPECT_THAT(counts, ElementsAre(60, 30, 0, 10, 0, 68));
   EXPECT_EQ(s.disordered.size(), 80u);
   EXPECT_EQ(s.ordered.size(), 52u);
   EXPECT_EQ(s.flowing.size(), 200u);

@@ -5,7 +5,9 @@
 //   2. not flowing:    I < I_floor (the fixed bed; negative I too)
 //   3. near the base:  height of the bin centre above y = 0 below base_exclusion
 //   4. near the surface: depth of the bin centre below the free surface below surface_exclusion
-// Bins without a position (CSV) pass rules 3 and 4. The bins left are the flowing bins (the model
+//   5. near a sidewall: distance of the bin centre to the nearer sidewall below wall_exclusion
+//      (0 by default: the wall columns' q6 carries the layered wall's easier shear, docs/physics.md)
+// Bins without a position (CSV) pass rules 3–5. The bins left are the flowing bins (the model
 // check uses all of them); of those
 //   disordered:        q6 < disordered_q6_max
 //   ordered:           q6 > ordered_q6_min
@@ -24,6 +26,7 @@ struct SelectionRules {
   double I_floor = 1e-3;
   double base_exclusion = 1.0;     // in particle diameters
   double surface_exclusion = 1.0;  // in particle diameters
+  double wall_exclusion = 0.0;     // in particle diameters
 };
 
 // Throws an Error naming the rule if the thresholds are inconsistent or negative.
@@ -36,8 +39,8 @@ struct RuleCount {
 
 struct BinSelection {
   std::size_t total = 0;
-  std::vector<RuleCount> dropped;  // rules 1–4 and "partially ordered", in order
-  FitData flowing;                 // every bin that passed rules 1–4
+  std::vector<RuleCount> dropped;  // rules 1–5 and "partially ordered", in order
+  FitData flowing;                 // every bin that passed rules 1–5
   FitData disordered, ordered;     // the two groups fitted
 };
 

@@ -44,10 +44,12 @@ struct FitBin {
   // Standard deviations over the sets of μ and φ; empty when the input has none (CSV without the
   // columns). A NaN std (a profiles bin too empty to measure it) makes the bin undefined.
   std::optional<double> mu_std, phi_std;
-  // Position of the bin centre: height above the base y = 0 and depth below the free surface
-  // y = H; kNotMeasured for inputs without positions (CSV), which the base and surface rules skip.
+  // Position of the bin centre: height above the base y = 0, depth below the free surface y = H and
+  // distance to the nearer sidewall; kNotMeasured for inputs without positions (CSV), which the
+  // base, surface and wall rules skip.
   double height = kNotMeasured;
   double depth = kNotMeasured;
+  double wall_distance = kNotMeasured;  // from the bin centre to the nearer sidewall, W/2 − |z|
   // Where the bin came from, for messages (where()): a CSV row keeps its line in the source, a
   // profiles bin its spelled-out place "file.h5 bin [iy][iz] (y, z)".
   SharedText origin;
