@@ -405,18 +405,11 @@ class Demo {
           "the rheology and wall ratio fitted to the others, A to the other flows' latest steady beds, its own q6 map",
           nonlocal_loo_);
     // The later steady states with a creeping bed, each with its flow's fold (local and nonlocal).
-    for (std::size_t r = 0; r < later_.size(); ++r) {
-      if (later_[r]->steady_state != io::SteadyState::reached ||
-          pipeline::creeping_bins(*later_[r]).size() < pipeline::kMinCreepingBins)
-        continue;
-      const std::string& path = shipped_.later.paths[r];
-      io::Profiles nonlocal_later = *later_[r];
-      nonlocal_later.scene.continuum.rheology = io::RheologyModel::nonlocal;
-      later_loo_local_.push_back(pipeline::leave_flow_out(shipped_.steady, shipped_.steady_paths, *later_[r], path,
-                                                          fitting::FrictionMeasure::continuum, settings_));
-      later_loo_nonlocal_.push_back(pipeline::leave_flow_out(pointers, shipped_.steady_paths, nonlocal_later, path,
-                                                             fitting::FrictionMeasure::continuum, with_amplitude));
-      later_loo_profiles_.push_back(later_[r]);
+    for (const pipeline::HeldOutBed& bed :
+         pipeline::held_out_beds(shipped_.steady, shipped_.steady_paths, later_, shipped_.later.paths, settings_)) {
+      later_loo_local_.push_back(bed.local);
+      later_loo_nonlocal_.push_back(bed.nonlocal);
+      later_loo_profiles_.push_back(bed.target);
     }
     if (!later_loo_nonlocal_.empty())
       table("the later steady states with a creeping bed, each predicted with its flow's leave-one-scene-out fit "

@@ -210,6 +210,9 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
   validate(options.rules);
   settings.rules = options.rules;
   settings.min_bins = fit_options.min_points;
+  if (options.no_nonlocal && (!options.nonlocal_profiles.empty() || options.amplitude_form != "uniform"))
+    throw Error("fit: --nonlocal-profiles and --nonlocal-amplitude-form shape the nonlocal amplitude's fit, which "
+                "--no-nonlocal skips");
   // More beds to calibrate A on: steady ones only (a bed still compacting creeps faster than its
   // steady state).
   std::vector<io::Profiles> beds;

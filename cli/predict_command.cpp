@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <optional>
@@ -81,10 +82,16 @@ void print_summary(const continuum::Prediction& p, const io::Scene& scene, const
   const auto& s = p.stats;
   std::printf("outcome                  %s\n", continuum::outcome_name(p.outcome));
   std::printf("q6                       %s\n", q6.source.c_str());
-  if (scene.continuum.rheology == io::RheologyModel::nonlocal)
-    std::printf("rheology                 nonlocal fluidity, A = %.3g (%d %s iterations)\n", p.nonlocal_amplitude,
-                p.nonlocal_iterations,
+  if (scene.continuum.rheology == io::RheologyModel::nonlocal) {
+    char amplitude[80];
+    if (std::isfinite(p.nonlocal_amplitude_ordered))
+      std::snprintf(amplitude, sizeof amplitude, "A_d = %.3g, A_o = %.3g", p.nonlocal_amplitude,
+                    p.nonlocal_amplitude_ordered);
+    else
+      std::snprintf(amplitude, sizeof amplitude, "A = %.3g", p.nonlocal_amplitude);
+    std::printf("rheology                 nonlocal fluidity, %s (%d %s iterations)\n", amplitude, p.nonlocal_iterations,
                 scene.continuum.nonlocal_solver == io::NonlocalSolver::newton ? "coupled Newton" : "fixed-point");
+  }
   if (q6.kind == continuum::Q6Kind::closure) {
     const fitting::OrderClosure& c = q6.closure;
     std::printf("order closure            %s: q_d %.3g, q_w %.3g, screening length %.3g d at mu_pw = %.3g\n",

@@ -36,6 +36,8 @@ nlohmann::json validation_json(const pipeline::ValidationRun& run) {
     result["tail_vx_continuum_" + depth] = number_or_null(r.tail_continuum[t]);
   }
   if (run.prediction.nonlocal_amplitude > 0.0) result["nonlocal_amplitude"] = run.prediction.nonlocal_amplitude;
+  if (std::isfinite(run.prediction.nonlocal_amplitude_ordered))
+    result["nonlocal_amplitude_ordered"] = run.prediction.nonlocal_amplitude_ordered;
   return result;
 }
 

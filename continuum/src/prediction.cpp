@@ -680,7 +680,7 @@ LocalSteadyState solve_local(const io::Scene& scene, const fitting::Rheology& rh
 void relax_to_nonlocal(SteadySolve& s, const ContinuationOptions& copt, Prediction& result) {
   const io::ContinuumSpec& cs = s.scene.continuum;
   const NonlocalModel model{cs.nonlocal_amplitude.value_or(fitting::kGlassBeadAmplitude), cs.nonlocal_amplitude_ordered,
-                            s.rheology.disordered.q6, s.rheology.ordered.q6, cs.nonlocal_form, cs.fluidity_base};
+                            &s.rheology, cs.nonlocal_form, cs.fluidity_base};
   result.nonlocal_amplitude = model.amplitude;
   result.nonlocal_amplitude_ordered = model.ordered_amplitude.value_or(NAN);
   if (result.outcome == Outcome::static_bed) return;

@@ -14,6 +14,9 @@ namespace {
 
 using nlohmann::json;
 
+// A number, or null where it is not finite (an unknown standard error, a covariance at a bound).
+json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
 struct ParameterSlot {
   const char* name;
   double RheologyParameters::*member;
@@ -124,7 +127,7 @@ json write_state(const RheologyParameters& p, const StateFitSummary& summary) {
     json matrix = json::array();
     for (const std::vector<double>& row : summary.correlation) {
       json r = json::array();
-      for (double v : row) r.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+      for (double v : row) r.push_back(number_or_null(v));
       matrix.push_back(r);
     }
     s["correlation"] = {{"parameters", summary.correlation_parameters}, {"matrix", matrix}};
@@ -189,7 +192,6 @@ void read_order_closure(const json& root, const Reader& r, RheologyFile& file) {
 }
 
 json write_order_closure(const OrderClosure& closure, const OrderClosureFitSummary& fit) {
-  auto number_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   const std::size_t n = closure.parameter_count();
   json c;
   c["form"] = order_closure_form_name(closure.form);
@@ -234,6 +236,7 @@ void read_nonlocal_amplitude(const json& root, const Reader& r, RheologyFile& fi
     if (c.contains("ordered_stderr"))
       a.ordered_standard_error = r.number_or_null(c["ordered_stderr"], "nonlocal.ordered_stderr");
     if (c.contains("correlation")) a.correlation = r.number_or_null(c["correlation"], "nonlocal.correlation");
+    if (std::abs(a.correlation) > 1.0) r.fail("nonlocal.correlation", "must be in [-1, 1]");
   }
   if (c.contains("n_points")) a.n_points = r.count(c["n_points"], "nonlocal.n_points");
   if (c.contains("effective_points")) a.effective_points = r.number(c["effective_points"], "nonlocal.effective_points");
@@ -243,7 +246,6 @@ void read_nonlocal_amplitude(const json& root, const Reader& r, RheologyFile& fi
 }
 
 json write_nonlocal_amplitude(const NonlocalAmplitude& a) {
-  auto number_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   json c = {{"amplitude", a.value},
             {"form", io::name_of(a.form)},
             {"base", io::name_of(a.base)},
@@ -310,7 +312,6 @@ void read_wall_lateral_stress(const json& root, const Reader& r, RheologyFile& f
 }
 
 json write_wall_lateral_stress(const LateralStressRatio& law, const WallFrictionRatio& fraction) {
-  auto number_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   json c;
   c["form"] = name_of(law.form);
   json covariance = json::array();
@@ -421,7 +422,7 @@ std::string rheology_to_json(const RheologyFile& file) {
   if (file.wall_friction_ratio) {
     const WallFrictionRatio& w = *file.wall_friction_ratio;
     root["wall_friction_ratio"] = {{"value", w.value}, {"n_points", w.n_bins}, {"n_contact_points", w.n_contact_bins}};
-    root["wall_friction_ratio"]["stderr"] = std::isfinite(w.standard_error) ? json(w.standard_error) : json(nullptr);
+    root["wall_friction_ratio"]["stderr"] = number_or_null(w.standard_error);
   }
   if (file.order_closure) root["order_closure"] = write_order_closure(*file.order_closure, file.order_closure_fit);
   if (file.nonlocal_amplitude) root["nonlocal"] = write_nonlocal_amplitude(*file.nonlocal_amplitude);

@@ -364,6 +364,10 @@ void check_limits(const Scene& s, const std::string& source) {
   // a particle pressed by six contacts at once feels up to 6 k, so omega sqrt(6) dt < 2, i.e.
   // dt < 2 t_c/(pi sqrt 6) = t_c/3.85: dt <= t_c/4. The default (dt = 1e-4, kn = 2e5, e = 0.88,
   // polydispersity 0.05: t_c = 4.6e-3) is at t_c/46, a margin of 11.
+  // An amplitude per state is the scene's pair, never one of the scene's with the rheology file's.
+  if (s.continuum.nonlocal_amplitude_ordered && !s.continuum.nonlocal_amplitude)
+    fail("continuum.nonlocal_amplitude_ordered is set without continuum.nonlocal_amplitude (A of the disordered "
+         "state): set both, or neither to take the rheology file's");
   const double d_min = s.particles.diameter * (1.0 - s.particles.polydispersity);
   const double m_eff = 0.5 * d_min * d_min * d_min;
   const double log_e = std::log(s.particles.restitution);

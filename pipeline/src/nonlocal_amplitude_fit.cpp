@@ -45,17 +45,22 @@ class TailResidual : public ceres::CostFunction {
     std::vector<double> log_A(parameters[0], parameters[0] + parameters_);
     if (!residuals_at(log_A, residuals)) return false;
     if (jacobians && jacobians[0]) {
-      // central differences in ln A: ∂r/∂ ln A_j = (r(ln A_j + h) − r(ln A_j − h)) / 2h, row-major
+      // central differences in ln A, ∂r/∂ ln A_j = (r(ln A_j + h) − r(ln A_j − h)) / 2h, row-major;
+      // one-sided, (r(ln A_j ± h) − r)/h, where the other side has no steady state or leaves A's range
       const std::size_t n = tail_.bins.size();
       std::vector<double> up(n), down(n);
       for (int j = 0; j < parameters_; ++j) {
         std::vector<double> shifted = log_A;
         shifted[std::size_t(j)] = log_A[std::size_t(j)] + kDifferenceStep;
-        if (!residuals_at(shifted, up.data())) return false;
+        const bool has_up = residuals_at(shifted, up.data());
         shifted[std::size_t(j)] = log_A[std::size_t(j)] - kDifferenceStep;
-        if (!residuals_at(shifted, down.data())) return false;
+        const bool has_down = residuals_at(shifted, down.data());
+        if (!has_up && !has_down) return false;
+        const double* hi = has_up ? up.data() : residuals;
+        const double* lo = has_down ? down.data() : residuals;
+        const double step = (has_up && has_down ? 2.0 : 1.0) * kDifferenceStep;
         for (std::size_t b = 0; b < n; ++b)
-          jacobians[0][b * std::size_t(parameters_) + std::size_t(j)] = (up[b] - down[b]) / (2.0 * kDifferenceStep);
+          jacobians[0][b * std::size_t(parameters_) + std::size_t(j)] = (hi[b] - lo[b]) / step;
       }
     }
     return true;
@@ -193,7 +198,8 @@ std::optional<NonlocalAmplitudeFit> fit_nonlocal_amplitude(const std::vector<con
   // the bins' correlation, σ_A = A σ_lnA.
   std::vector<double> r;
   ceres::CRSMatrix J;
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, &r, nullptr, &J);
+  if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, &r, nullptr, &J))
+    throw Error("nonlocal amplitude fit: the tails cannot be evaluated at the fitted amplitude", ErrorKind::no_solution);
   Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(m, m);
   for (int row = 0; row < J.num_rows; ++row)
     for (int a = J.rows[std::size_t(row)]; a < J.rows[std::size_t(row) + 1]; ++a)

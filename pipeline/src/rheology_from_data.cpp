@@ -1,5 +1,6 @@
 #include "granflow/pipeline/rheology_from_data.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <limits>
@@ -108,6 +109,19 @@ void add_profiles(TrainingData& data, const io::Profiles& profiles, const std::s
   keep_if_steady(data, profiles, source);
 }
 
+TrainingData creeping_bed_profiles(const TrainingData& data, const RheologyFitSettings& settings) {
+  TrainingData beds;
+  beds.steady_profiles = data.steady_profiles;
+  beds.steady_sources = data.steady_sources;
+  for (std::size_t c = 0; c < settings.creep_profiles.size(); ++c) {
+    const std::string& source = settings.creep_sources[c];
+    if (std::find(beds.steady_sources.begin(), beds.steady_sources.end(), source) != beds.steady_sources.end())
+      continue;  // an input passed again
+    keep_if_steady(beds, *settings.creep_profiles[c], source);
+  }
+  return beds;
+}
+
 RheologyFitResult fit_rheology_file(const fitting::BinSelection& selection, const TrainingData& data,
                                     const RheologyFitSettings& settings) {
   const std::array<const fitting::FitData*, 2> bins = {&selection.disordered, &selection.ordered};
@@ -141,12 +155,7 @@ RheologyFitResult fit_rheology_file(const fitting::BinSelection& selection, cons
     result.file.order_closure_fit = result.order_closure->summary;
   }
   if (settings.fit_nonlocal_amplitude) {
-    // The beds: each flow's latest steady state among the inputs and the creep profiles.
-    TrainingData beds;
-    beds.steady_profiles = data.steady_profiles;
-    beds.steady_sources = data.steady_sources;
-    for (std::size_t c = 0; c < settings.creep_profiles.size(); ++c)
-      keep_if_steady(beds, *settings.creep_profiles[c], settings.creep_sources[c]);
+    const TrainingData beds = creeping_bed_profiles(data, settings);
     std::vector<const io::Profiles*> steady;
     for (const io::Profiles& p : beds.steady_profiles) steady.push_back(&p);
     result.nonlocal_amplitude =

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "granflow/io/error.hpp"
+#include "granflow/io/scene_comparison.hpp"
 
 namespace granflow::pipeline {
 
@@ -62,11 +63,16 @@ RheologyFitSettings shipped_fit_settings(const fitting::RheologyFile& paper) {
 
 RheologyFitSettings shipped_fit_settings(const fitting::RheologyFile& paper, const ShippedData& data) {
   RheologyFitSettings settings = shipped_fit_settings(paper);
-  for (std::size_t r = 0; r < data.later.profiles.size(); ++r)
-    if (data.later.profiles[r].steady_state == io::SteadyState::reached) {
-      settings.creep_profiles.push_back(&data.later.profiles[r]);
+  for (std::size_t r = 0; r < data.later.profiles.size(); ++r) {
+    const io::Profiles& later = data.later.profiles[r];
+    // a training flow's later state only: a held-out flow's bed stays out of every fit
+    const bool of_training = std::any_of(data.training.profiles.begin(), data.training.profiles.end(),
+                                         [&](const io::Profiles& t) { return io::same_flow(t.scene, later.scene); });
+    if (later.steady_state == io::SteadyState::reached && of_training) {
+      settings.creep_profiles.push_back(&later);
       settings.creep_sources.push_back(data.later.paths[r]);
     }
+  }
   return settings;
 }
 

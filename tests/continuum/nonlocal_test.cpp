@@ -185,7 +185,9 @@ TEST(Nonlocal, AmplitudeSweepIsThePredictionAtEachAmplitude) {
 // A per state (fitting/nonlocal_amplitude.hpp): A(q6) = (1 − w) A_d + w A_o with the rheology's
 // weight w held to [0, 1].
 TEST(NonlocalModel, AmplitudeIsInterpolatedInTheOrderAndHeldBetweenTheStates) {
-  NonlocalModel m{0.6, 0.2, 0.1, 0.9, io::NonlocalForm::steady, io::FluidityBase::zero_flux};
+  fitting::Rheology r = testing::table_one();
+  r.disordered.q6 = 0.1, r.ordered.q6 = 0.9;
+  NonlocalModel m{0.6, 0.2, &r, io::NonlocalForm::steady, io::FluidityBase::zero_flux};
   EXPECT_EQ(m.amplitude_at(0.1), 0.6);
   EXPECT_EQ(m.amplitude_at(0.9), 0.2);
   EXPECT_NEAR(m.amplitude_at(0.5), 0.4, 1e-15);
@@ -224,6 +226,14 @@ TEST(Nonlocal, AmplitudePerStateIsEachStatesAmplitudeWhereTheOrderIsPure) {
     const Q6Source pure = uniform_q6(q6);
     EXPECT_EQ(at(pure, 0.5, 0.2).field.map("vx"), at(pure, A, std::nullopt).field.map("vx")) << "q6 = " << q6;
   }
+  // the same in the dynamic form and with the coupled Newton solver, where A enters per cell too
+  section.continuum.nonlocal_form = io::NonlocalForm::dynamic;
+  const Q6Source ordered = uniform_q6(r.ordered.q6);
+  EXPECT_EQ(at(ordered, 0.5, 0.2).field.map("vx"), at(ordered, 0.2, std::nullopt).field.map("vx")) << "dynamic";
+  // (the Newton solver on the 1D layer, where it converges: nonlocal_newton.hpp)
+  section = layer(io::RheologyModel::nonlocal, 0.5);
+  section.continuum.nonlocal_solver = io::NonlocalSolver::newton;
+  EXPECT_EQ(at(ordered, 0.5, 0.2).field.map("vx"), at(ordered, 0.2, std::nullopt).field.map("vx")) << "Newton";
 }
 
 // The shipped runs with a fixed bed, each with its own scene and q6 map and the shipped fit; A the

@@ -249,6 +249,13 @@ TEST(RheologyFile, AmplitudePerStateRoundTripsAndASceneTakesBothOrNeither) {
   std::string text = rheology_to_json(read_rheology_file(kTable1));
   text.insert(text.rfind('}'), R"(, "nonlocal": {"amplitude": 0.5, "ordered_amplitude": 11})");
   EXPECT_EQ(parse_error(text), "r.json: nonlocal.ordered_amplitude must be in (0, 10]");
+  text = rheology_to_json(read_rheology_file(kTable1));
+  text.insert(text.rfind('}'), R"(, "nonlocal": {"amplitude": 0.5, "ordered_amplitude": 0.3, "correlation": 1.5})");
+  EXPECT_EQ(parse_error(text), "r.json: nonlocal.correlation must be in [-1, 1]");
+  text = rheology_to_json(read_rheology_file(kTable1));
+  text.insert(text.rfind('}'),
+              R"(, "nonlocal": {"amplitude": 0.5, "ordered_amplitude": 0.3, "ordered_stderr": null, "correlation": null})");
+  EXPECT_EQ(parse_error(text), "no error") << "unknown errors are null";
 }
 
 // The file's A belongs to the fluidity equation it was fitted with: a nonlocal scene that asks

@@ -148,8 +148,11 @@ TEST(Scene, RheologyModelAndAmplitude) {
   EXPECT_EQ(parse_scene("", "s.toml").continuum.rheology, RheologyModel::local);
   EXPECT_THAT(error_of("[continuum]\nrheology = \"fluid\"\n"), HasSubstr("continuum.rheology"));
   EXPECT_THAT(error_of("[continuum]\nnonlocal_amplitude = 0\n"), HasSubstr("continuum.nonlocal_amplitude"));
-  EXPECT_EQ(parse_scene("[continuum]\nnonlocal_amplitude_ordered = 0.25\n", "s.toml").continuum.nonlocal_amplitude_ordered,
+  EXPECT_EQ(parse_scene("[continuum]\nnonlocal_amplitude = 0.5\nnonlocal_amplitude_ordered = 0.25\n", "s.toml")
+                .continuum.nonlocal_amplitude_ordered,
             0.25);
+  EXPECT_THAT(error_of("[continuum]\nnonlocal_amplitude_ordered = 0.25\n"),
+              HasSubstr("continuum.nonlocal_amplitude_ordered is set without continuum.nonlocal_amplitude"));
   EXPECT_THAT(error_of("[continuum]\nnonlocal_amplitude_ordered = -1\n"),
               HasSubstr("continuum.nonlocal_amplitude_ordered"));
   EXPECT_EQ(parse_scene("", "s.toml").continuum.nonlocal_solver, NonlocalSolver::fixed_point);

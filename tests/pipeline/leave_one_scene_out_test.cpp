@@ -93,19 +93,10 @@ TEST(LeaveOneSceneOut, HeldOutCreepingBedsWithTheNonlocalRheology) {
   std::vector<NamedValidation> rows =
       leave_one_out(pointers, data.steady_paths, fitting::FrictionMeasure::continuum, settings, {}, creeping);
   // and the later steady states with a creeping bed, each with its flow's fold
-  bool later_bed = false;
-  for (std::size_t r = 0; r < data.later.profiles.size(); ++r) {
-    const io::Profiles& later = data.later.profiles[r];
-    if (later.steady_state != io::SteadyState::reached || creeping_bins(later).size() < kMinCreepingBins) continue;
-    later_bed = true;
-    io::Profiles nonlocal_later = later;
-    nonlocal_later.scene.continuum.rheology = io::RheologyModel::nonlocal;
-    local.push_back(leave_flow_out(data.steady, data.steady_paths, later, data.later.paths[r],
-                                   fitting::FrictionMeasure::continuum, shipped_fit_settings(paper, data)));
-    rows.push_back(leave_flow_out(pointers, data.steady_paths, nonlocal_later, data.later.paths[r],
-                                  fitting::FrictionMeasure::continuum, settings));
-  }
-  EXPECT_TRUE(later_bed) << "the μpw = 0.15 flow's sets 21–25 have a creeping bed";
+  const std::vector<HeldOutBed> later =
+      held_out_beds(data.steady, data.steady_paths, data.later.pointers(), data.later.paths, shipped_fit_settings(paper, data));
+  EXPECT_FALSE(later.empty()) << "the μpw = 0.15 flow's sets 21–25 have a creeping bed";
+  for (const HeldOutBed& bed : later) local.push_back(bed.local), rows.push_back(bed.nonlocal);
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const std::string& name = rows[r].name;
     ASSERT_TRUE(rows[r].run.failure.empty()) << name << ": " << rows[r].run.failure;

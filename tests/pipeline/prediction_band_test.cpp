@@ -95,6 +95,44 @@ TEST(PredictionBand, GrowsInProportionToTheStandardErrors) {
   EXPECT_NEAR(b / a, 2.0, 0.02);
 }
 
+// With the nonlocal rheology and an A per state from the file, A_o with a standard error (A_d
+// without) is one parameter: the band is ½|Q(A_o + σ) − Q(A_o − σ)| on a partly ordered map; with
+// A_d's error and their correlation too it is two parameters whose spreads combine by the
+// covariance, so a positive correlation widens it and a negative one narrows it.
+TEST(PredictionBand, AnAmplitudePerStateMovesTheOrderedAmplitude) {
+  io::Scene s = scene();
+  s.continuum.rheology = io::RheologyModel::nonlocal;
+  const continuum::Q6Source q6 = continuum::uniform_q6(0.6);
+  fitting::RheologyFile f = fitting::read_rheology_file(kTable1);
+  fitting::NonlocalAmplitude a;
+  a.value = 0.5;
+  a.ordered = 0.3;
+  a.ordered_standard_error = 0.03;
+  f.nonlocal_amplitude = a;
+  auto solve_nonlocal = [&](const fitting::RheologyFile& file) {
+    return continuum::predict(fitting::continuum_scene(file, s), file.rheology, q6);
+  };
+  const continuum::Prediction central = solve_nonlocal(f);
+  EXPECT_EQ(central.nonlocal_amplitude_ordered, 0.3);
+  const PredictionBand band = prediction_band({s, &f, q6, false}, central);
+  fitting::RheologyFile low = f, high = f;
+  *low.nonlocal_amplitude->ordered -= 0.03;
+  *high.nonlocal_amplitude->ordered += 0.03;
+  const double direct = 0.5 * std::abs(solve_nonlocal(high).flow_rate - solve_nonlocal(low).flow_rate);
+  EXPECT_EQ(band.parameters, 1);
+  EXPECT_GT(direct, 0.0);
+  EXPECT_NEAR(band.flow_rate_std, direct, 1e-9 * direct);
+
+  f.nonlocal_amplitude->standard_error = 0.05;
+  auto band_at = [&](double correlation) {
+    f.nonlocal_amplitude->correlation = correlation;
+    return prediction_band({s, &f, q6, false}, central);
+  };
+  const PredictionBand together = band_at(0.8), apart = band_at(-0.8);
+  EXPECT_EQ(together.parameters, 2);
+  EXPECT_GT(together.flow_rate_std, apart.flow_rate_std) << "A_d and A_o move Q the same way";
+}
+
 TEST(PredictionBand, ZeroWithoutStandardErrors) {
   const io::Scene s = scene();
   const fitting::RheologyFile f = fitting::read_rheology_file(kTable1);  // Table I has none

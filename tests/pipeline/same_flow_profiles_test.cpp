@@ -51,12 +51,40 @@ TEST(SameFlowProfiles, WithoutTimesBothAreKept) {
   EXPECT_EQ(data.steady_sources, (std::vector<std::string>{"a", "b"}));
 }
 
+// The nonlocal amplitude's beds with more creep profiles: a later state replaces its flow's earlier
+// input, another flow's joins, a transient and an input passed again add nothing.
+TEST(SameFlowProfiles, CreepProfilesGiveEachFlowItsLatestBed) {
+  const io::Profiles early = measured_at(0.15, 576.0), other = measured_at(0.1, 900.0);
+  const io::Profiles late = measured_at(0.15, 2576.0, 25), third = measured_at(0.05, 1200.0);
+  io::Profiles transient = measured_at(0.3, 800.0);
+  transient.steady_state = io::SteadyState::not_reached;
+  TrainingData data;
+  data.measure = fitting::FrictionMeasure::invariant;
+  add_profiles(data, early, "early");
+  add_profiles(data, other, "other");
+  RheologyFitSettings settings;
+  settings.creep_profiles = {&late, &third, &transient, &other};
+  settings.creep_sources = {"late", "third", "transient", "other"};
+  const TrainingData beds = creeping_bed_profiles(data, settings);
+  EXPECT_EQ(beds.steady_sources, (std::vector<std::string>{"late", "other", "third"}));
+  EXPECT_EQ(starts_of(beds), (std::vector<double>{2576.0, 900.0, 1200.0}));
+  EXPECT_EQ(data.steady_sources, (std::vector<std::string>{"early", "other"})) << "the inputs' own list is unchanged";
+}
+
 TEST(SameFlowProfiles, LeaveOneOutHoldsOutTheWholeFlow) {
   const io::Profiles early = measured_at(0.15, 576.0), late = measured_at(0.15, 2576.0, 25), other = measured_at(0.1, 900.0);
   const std::vector<const io::Profiles*> profiles = {&early, &other, &late};
   EXPECT_EQ(fit_without(profiles, 0), (std::vector<std::size_t>{1}));
   EXPECT_EQ(fit_without(profiles, 2), (std::vector<std::size_t>{1}));
   EXPECT_EQ(fit_without(profiles, 1), (std::vector<std::size_t>{0, 2}));
+  // and the fold's creep profiles are the other flows' only
+  RheologyFitSettings settings;
+  settings.creep_profiles = {&late, &other};
+  settings.creep_sources = {"late", "other"};
+  const RheologyFitSettings fold = fold_settings(settings, early.scene);
+  EXPECT_EQ(fold.creep_sources, (std::vector<std::string>{"other"}));
+  ASSERT_EQ(fold.creep_profiles.size(), 1u);
+  EXPECT_EQ(fold.creep_profiles[0], &other);
 }
 
 }  // namespace

@@ -45,6 +45,7 @@
 #include <vector>
 
 #include "granflow/continuum/continuation.hpp"
+#include "granflow/fitting/rheology.hpp"
 #include "granflow/continuum/kinsol_steady_solver.hpp"
 #include "granflow/continuum/local_rheology.hpp"
 #include "granflow/continuum/momentum_balance.hpp"
@@ -68,13 +69,13 @@ Eigen::VectorXd fluidity_saturation(const Eigen::VectorXd& mu, const Eigen::Vect
 struct NonlocalModel {
   double amplitude = 0.48;                  // A, or A_d with an ordered amplitude
   std::optional<double> ordered_amplitude;  // A_o
-  double q6_disordered = 0.0, q6_ordered = 1.0;  // q̄6 of the rheology's two states
+  const fitting::Rheology* rheology = nullptr;  // whose order weight interpolates A (with A_o)
   io::NonlocalForm form = io::NonlocalForm::steady;
   io::FluidityBase base = io::FluidityBase::zero_flux;
 
   double amplitude_at(double q6) const {
     if (!ordered_amplitude) return amplitude;
-    const double w = std::clamp((q6 - q6_disordered) / (q6_ordered - q6_disordered), 0.0, 1.0);
+    const double w = std::clamp(rheology->order_weight(q6), 0.0, 1.0);
     return (1.0 - w) * amplitude + w * *ordered_amplitude;  // A_d at w = 0 and A_o at w = 1 exactly
   }
   // ξ = 0 everywhere: g = g_loc

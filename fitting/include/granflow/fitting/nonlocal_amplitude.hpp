@@ -11,7 +11,7 @@
 // two fitted values and ξ positive. Without A_o, A is uniform.
 //
 // The A a prediction uses, first that present: the scene's [continuum] nonlocal_amplitude and
-// nonlocal_amplitude_ordered (a scene that sets either sets both; the ordered one absent, A is
+// nonlocal_amplitude_ordered (the ordered one only with the other, io/scene.hpp; absent, A is
 // uniform); the rheology file's fitted values, which belong to the form and base condition they
 // were fitted with (a scene asking for another is refused: fitting/rheology_file.hpp
 // continuum_scene); the published calibration for glass beads, A = 0.48 (Henann & Kamrin 2013,

@@ -92,8 +92,8 @@ struct ContinuumSpec {
   // A of ξ = A d/√|μ − μs|; absent: the rheology file's fitted A, else the glass-bead calibration
   // (fitting/nonlocal_amplitude.hpp)
   std::optional<double> nonlocal_amplitude;
-  // A of the ordered state, interpolated in q6 with the rheology's weight; a scene that sets either
-  // amplitude takes both from the scene (this one absent: A is uniform)
+  // A of the ordered state, interpolated in q6 with the rheology's weight; only with
+  // nonlocal_amplitude (a scene's amplitudes are its own pair; that one alone: A is uniform)
   std::optional<double> nonlocal_amplitude_ordered;
   // Which steady states of the fluidity (continuum/nonlocal_fluidity.hpp), and g at the base.
   NonlocalForm nonlocal_form = NonlocalForm::steady;

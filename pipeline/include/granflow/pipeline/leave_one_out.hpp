@@ -18,9 +18,13 @@ namespace granflow::pipeline {
 std::vector<std::size_t> fit_without(const std::vector<const io::Profiles*>& profiles, std::size_t left_out);
 std::vector<std::size_t> fit_without(const std::vector<const io::Profiles*>& profiles, const io::Scene& flow);
 
+// The settings of the fold that holds out `flow`: its creep profiles are the other flows' only (a
+// later state of the held-out flow would calibrate A on the held-out scene itself).
+RheologyFitSettings fold_settings(const RheologyFitSettings& settings, const io::Scene& flow);
+
 // One row per profile, named by its file stem; sources[i] names profiles[i]. With left_out given,
-// rows only for those profiles (indices into profiles). Each is fitted to fit_without's profiles.
-// The fold's extra creeping beds (settings.creep_profiles) are the other flows' only.
+// rows only for those profiles (indices into profiles). Each is fitted to fit_without's profiles
+// with fold_settings.
 
 std::vector<NamedValidation> leave_one_out(const std::vector<const io::Profiles*>& profiles,
                                            const std::vector<std::string>& sources,
@@ -34,5 +38,17 @@ std::vector<NamedValidation> leave_one_out(const std::vector<const io::Profiles*
 NamedValidation leave_flow_out(const std::vector<const io::Profiles*>& profiles, const std::vector<std::string>& sources,
                                const io::Profiles& target, const std::string& source, fitting::FrictionMeasure measure,
                                const RheologyFitSettings& settings, const ValidationOptions& options = {});
+
+// The steady profiles of `targets` with a creeping bed (later states of the flows of `profiles`),
+// each held out with its flow's fold (leave_flow_out) in the continuum measure: with the local
+// rheology, and with the nonlocal one, A then fitted to the other flows' latest beds.
+struct HeldOutBed {
+  const io::Profiles* target = nullptr;
+  NamedValidation local, nonlocal;
+};
+std::vector<HeldOutBed> held_out_beds(const std::vector<const io::Profiles*>& profiles,
+                                      const std::vector<std::string>& sources,
+                                      const std::vector<const io::Profiles*>& targets,
+                                      const std::vector<std::string>& target_sources, const RheologyFitSettings& settings);
 
 }  // namespace granflow::pipeline

@@ -88,6 +88,10 @@ struct RheologyFitResult {
   std::string lateral_stress_note;  // step 6: why the file has no wall_lateral_stress ("" when it has one)
 };
 
+// Step 8's beds, as the steady profiles of a TrainingData: each flow's latest steady state among
+// data's steady profiles and the settings' creep profiles (a file among both counted once).
+TrainingData creeping_bed_profiles(const TrainingData& data, const RheologyFitSettings& settings);
+
 // Steps 3–8 on the selection of step 2.
 RheologyFitResult fit_rheology_file(const fitting::BinSelection& selection, const TrainingData& data,
                                     const RheologyFitSettings& settings);

@@ -50,8 +50,8 @@ ShippedData read_shipped_data(const std::filesystem::path& data_folder);
 // takes the paper's Table I values (`paper`); I0 and b shared (Table I has them equal).
 inline constexpr std::size_t kShippedMinBins = 20;
 RheologyFitSettings shipped_fit_settings(const fitting::RheologyFile& paper);
-// The same with the steady later states of `data` as the nonlocal amplitude's extra beds (each
-// flow's latest bed calibrates A; `data` must outlive the settings).
+// The same with the steady later states of `data`'s training flows as the nonlocal amplitude's
+// extra beds (each flow's latest bed calibrates A; `data` must outlive the settings).
 RheologyFitSettings shipped_fit_settings(const fitting::RheologyFile& paper, const ShippedData& data);
 
 }  // namespace granflow::pipeline
