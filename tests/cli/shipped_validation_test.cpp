@@ -15,6 +15,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "../io/test_files.hpp"
@@ -75,12 +77,13 @@ TEST(ShippedValidation, EveryHeldOutSceneIsPredicted) {
   EXPECT_GE(n, 5u);  // μpw = 0.01, 0.05, 0.1, N = 3000 and β = 26°
 }
 
-// The training set of `make rheology`: the steady paper-scale runs and their N and β variations.
-std::string training_profiles() {
+// The .h5 files of a folder whose names start with one of the prefixes, sorted, each after a space
+// (the Makefile's sorted wildcards).
+std::string profiles_in(const std::string& folder, const std::vector<std::string>& prefixes) {
   std::vector<std::string> paths;
-  for (const auto& e : fs::directory_iterator(kData + "/profiles")) {
+  for (const auto& e : fs::directory_iterator(folder)) {
     const std::string name = e.path().filename().string();
-    for (const char* prefix : {"paper_", "height_", "incline_"})
+    for (const std::string& prefix : prefixes)
       if (name.rfind(prefix, 0) == 0 && e.path().extension() == ".h5") paths.push_back(e.path().string());
   }
   std::sort(paths.begin(), paths.end());
@@ -89,16 +92,10 @@ std::string training_profiles() {
   return joined;
 }
 
-// The later states whose beds calibrate A in `make rheology`.
-std::string later_profiles() {
-  std::vector<std::string> paths;
-  for (const auto& e : fs::directory_iterator(kData + "/profiles/later"))
-    if (e.path().extension() == ".h5") paths.push_back(e.path().string());
-  std::sort(paths.begin(), paths.end());
-  std::string joined;
-  for (const auto& p : paths) joined += " " + p;
-  return joined;
-}
+// The training set of `make rheology`: the steady paper-scale runs and their N and β variations;
+// and the later states whose beds calibrate A.
+std::string training_profiles() { return profiles_in(kData + "/profiles", {"paper_", "height_", "incline_"}); }
+std::string later_profiles() { return profiles_in(kData + "/profiles/later", {""}); }
 
 // Refitting the shipped training data as `make rheology` does reproduces the shipped files (their
 // rheology parameters to 1e-6, the nonlocal amplitude to its fit's tolerance).
