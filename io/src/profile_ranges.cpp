@@ -11,18 +11,22 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// The range a value must lie in; nan_allowed: NaN (not measured) passes.
+// The range a value must lie in; nan_allowed: NaN (not measured) passes; slack: how far outside
+// a bound round-off may put a value computed in floating point.
 struct Range {
   double low, high;
   bool nan_allowed;
+  double slack = 0.0;
 };
-constexpr Range kFraction{0.0, 1.0, true};
+// A fraction or an order parameter bounded by 1 (q6, q6_3d: a lone bond gives exactly 1, which the
+// sum can put a few ulps above; 1e-12 takes that and nothing a wrong value would be).
+constexpr Range kFraction{0.0, 1.0, true, 1e-12};
 constexpr Range kNonNegative{0.0, kInfinity, true};
 constexpr Range kFinite{-kInfinity, kInfinity, true};
 
 std::string number(double value) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
+  std::snprintf(text, sizeof text, "%.10g", value);  // enough digits to show a value just outside its bound
   return text;
 }
 
@@ -65,7 +69,7 @@ struct Checker {
           continue;
         }
         if (std::isinf(v)) fail(bin_text(dataset, i, k, ys[i], zs[k]), v, "not a finite value");
-        if (checked && !(v >= r.low && v <= r.high))
+        if (checked && !(v >= r.low - r.slack && v <= r.high + r.slack))
           fail(bin_text(dataset, i, k, ys[i], zs[k]), v,
                "outside " + range_text(r) + (only_inside ? " inside the material" : ""));
       }

@@ -137,5 +137,27 @@ TEST(CrystallineOrder, AnIdealGasIsFarBelowAnyCrystal) {
   EXPECT_GT(q, 0.05);  // the finite neighbourhoods' remaining noise: not zero
 }
 
+// A pair alone, in many directions: each particle's one bond gives q̄6 = 1 by the addition
+// theorem, and never above it (round-off put such a surface particle at 1 + 9e-16, a value the
+// profiles' reader refuses).
+TEST(CrystallineOrder, ALoneBondIsOneAndNeverAbove) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    Vec3 u{n(rng), n(rng), n(rng)};
+    const double r = std::sqrt(u.x * u.x + u.y * u.y + u.z * u.z);
+    MeasurementFrame f;
+    f.length = 10.0;
+    f.width = 100.0;
+    testing::add_particle(f, Vec3{5.0, 5.0, 5.0});
+    testing::add_particle(f, Vec3{5.0 + u.x / r, 5.0 + u.y / r, 5.0 + u.z / r});
+    for (const std::optional<double>& q : averaged_bond_order_q6(f, kCrystallineCutoff)) {
+      ASSERT_TRUE(q.has_value());
+      ASSERT_LE(*q, 1.0) << "trial " << trial;
+      ASSERT_NEAR(*q, 1.0, 1e-12) << "trial " << trial;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace granflow::dem

@@ -189,6 +189,9 @@ TEST(ProfilesFuzz, ValuesOutsideTheirRangesAreNamedByFileDatasetAndBin) {
   EXPECT_EQ(with("std", "vx", 2, 1, -0.1), path + ": /std/vx[2][1] (y = 2.5, z = -1.5) is -0.1, outside at least 0");
   EXPECT_EQ(with("mean", "mu", 2, 1, INFINITY), path + ": /mean/mu[2][1] (y = 2.5, z = -1.5) is inf, not a finite value");
   EXPECT_EQ(with("mean", "q6", 2, 1, NAN), "");  // no in-layer neighbours: not measured, allowed
+  // a bounded order parameter a few ulps above 1 is round-off and reads; 1e-9 above is refused
+  EXPECT_EQ(with("mean", "q6", 2, 1, 1.0000000000000009), "");
+  EXPECT_EQ(with("mean", "q6", 2, 1, 1.000000001), path + ": /mean/q6[2][1] (y = 2.5, z = -1.5) is 1.000000001, outside [0, 1]");
   {
     io::Profiles p = valid;
     p.y[3] = p.y[2];

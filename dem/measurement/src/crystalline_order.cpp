@@ -139,7 +139,8 @@ std::vector<std::optional<double>> averaged_bond_order_q6(const MeasurementFrame
   for (std::size_t j = 0; j < n; ++j) {
     if (count[j] == 0) continue;
     for (auto& value : sum[j]) value /= double(count[j] + 1);
-    q6[j] = invariant(sum[j]);
+    // ≤ 1 by the addition theorem (a lone bond gives 1); round-off can land a few ulps above
+    q6[j] = std::min(1.0, invariant(sum[j]));
   }
   return q6;
 }
