@@ -256,8 +256,8 @@ ValidationReport bed_of(const std::string& profile, io::RheologyModel model, std
 // Creep lowers the fixed bed below the local one in both scenes with a creeping bed. At μpw = 0.15
 // the glass beads' A puts it within 1 d of the DEM's (the target; measured 0.7 d, the local model
 // 1.4 d). At the ordered μpw = 0.1 the local model already puts the bed within 0.4 d, and the
-// same creep lowers it by 1.6 d too far: one A does not serve the ordered bed (docs/findings.md,
-// "The creeping bed and the nonlocal amplitude").
+// glass beads' creep lowers it by 1.6 d too far: its bed asks for the smaller A of the steady beds
+// (docs/findings.md, "The creeping bed and the nonlocal amplitude").
 TEST(Nonlocal, CreepLowersTheFixedBedToTheDemsWithTheGlassBeadAmplitude) {
   struct Case {
     const char* profile;
