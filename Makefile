@@ -66,8 +66,8 @@ LATER = $(sort $(wildcard data/profiles/later/*.h5))
 ORDERED_STATES = $(TRAINING) $(LATER) data/runs/paper_b28_n4500_l10_mupw0.1_sets7-9_remeasured.h5 \
                  data/runs/incline_b25_n4500_l10_mupw0.0001_sets11-16.h5
 rheology: build
-	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b -o data/rheology/fitted.json --nonlocal-profiles $(LATER)
-	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b --measure continuum -o data/rheology/fitted_continuum.json --nonlocal-profiles $(LATER)
+	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b -o data/rheology/fitted.json $(if $(LATER),--nonlocal-profiles $(LATER))
+	$(BUILD)/cli/granflow fit $(TRAINING) --share I0,b --measure continuum -o data/rheology/fitted_continuum.json $(if $(LATER),--nonlocal-profiles $(LATER))
 	$(BUILD)/cli/granflow fit $(ORDERED_STATES) --share I0,b --wall-exclusion 1 --no-nonlocal -o data/rheology/ordered_states.json
 	$(BUILD)/cli/granflow fit $(ORDERED_STATES) --share I0,b --wall-exclusion 1 --no-nonlocal --measure continuum -o data/rheology/ordered_states_continuum.json
 
