@@ -86,6 +86,11 @@ TEST(Cli, BadNonlocalFormAndSetRangeAreNamed) {
   EXPECT_EQ(amplitude.exit_code, 1);
   EXPECT_EQ(amplitude.output, "granflow: fit: --nonlocal-amplitude-form: nonlocal amplitude form \"steep\" is not one of "
                               "uniform, linear_q6\n");
+  Result skipped = run("fit " GRANFLOW_SOURCE_DATA "/profiles/paper_b28_n4500_l10_mupw0.0001.h5 -o x.json --no-nonlocal "
+                       "--nonlocal-amplitude-form linear_q6");
+  EXPECT_EQ(skipped.exit_code, 1);
+  EXPECT_EQ(skipped.output, "granflow: fit: --nonlocal-profiles and --nonlocal-amplitude-form shape the nonlocal "
+                            "amplitude's fit, which --no-nonlocal skips\n");
   Result transient = run("fit " GRANFLOW_SOURCE_DATA "/profiles/paper_b28_n4500_l10_mupw0.0001.h5 -o x.json "
                          "--nonlocal-profiles " GRANFLOW_SOURCE_DATA "/profiles/transient/paper_b28_n4500_l10_mupw0.1.h5");
   EXPECT_EQ(transient.exit_code, 1);
