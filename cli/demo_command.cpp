@@ -263,16 +263,15 @@ std::string nonlocal_table(const std::vector<NamedValidation>& local, const std:
 }
 
 // The later states' rows: each flow's latest steady bed held out with its flow's fold.
-std::string later_nonlocal_table(const std::vector<NamedValidation>& local, const std::vector<NamedValidation>& nonlocal,
-                                 const std::vector<const io::Profiles*>& profiles,
+std::string later_nonlocal_table(const std::vector<pipeline::HeldOutBed>& beds,
                                  const std::vector<const io::Profiles*>& flows) {
-  if (nonlocal.empty()) return "";
+  if (beds.empty()) return "";
   std::string md = "\nThe later steady states with a creeping bed, each predicted with its flow's fold above (held "
                    "out: the rheology and c_w from the other scenes, A from the other flows' latest beds):\n\n"
                    "| scene (held out) | A | fixed bed DEM / local / nonlocal | vx at 2, 4, 6 d below the DEM bed, DEM / "
                    "nonlocal | flow-rate error local / nonlocal |\n|---|---|---|---|---|\n";
-  for (std::size_t r = 0; r < nonlocal.size(); ++r)
-    md += held_out_nonlocal_row(scene_cell(*profiles[r], flows), local[r].run, nonlocal[r].run);
+  for (const pipeline::HeldOutBed& bed : beds)
+    md += held_out_nonlocal_row(scene_cell(*bed.target, flows), bed.local.run, bed.nonlocal.run);
   return md;
 }
 
@@ -405,16 +404,13 @@ class Demo {
           "the rheology and wall ratio fitted to the others, A to the other flows' latest steady beds, its own q6 map",
           nonlocal_loo_);
     // The later steady states with a creeping bed, each with its flow's fold (local and nonlocal).
-    for (const pipeline::HeldOutBed& bed :
-         pipeline::held_out_beds(shipped_.steady, shipped_.steady_paths, later_, shipped_.later.paths, settings_)) {
-      later_loo_local_.push_back(bed.local);
-      later_loo_nonlocal_.push_back(bed.nonlocal);
-      later_loo_profiles_.push_back(bed.target);
-    }
-    if (!later_loo_nonlocal_.empty())
+    later_beds_ = pipeline::held_out_beds(shipped_.steady, shipped_.steady_paths, later_, shipped_.later.paths, settings_);
+    std::vector<NamedValidation> later_rows;
+    for (const pipeline::HeldOutBed& bed : later_beds_) later_rows.push_back(bed.nonlocal);
+    if (!later_rows.empty())
       table("the later steady states with a creeping bed, each predicted with its flow's leave-one-scene-out fit "
             "(the nonlocal rheology; A from the other flows' latest beds)",
-            later_loo_nonlocal_);
+            later_rows);
   }
 
   // The sidewalls with the lateral stress wall law ([continuum] wall_law = "lateral_stress", K*(I)
@@ -532,7 +528,7 @@ class Demo {
       replace_generated_block(options.readme_path, "nonlocal rheology",
                               nonlocal_table(local_rows_, nonlocal_rows_, shipped_.steady, steady_training_,
                                              leave_one_out_dem_, nonlocal_loo_, creeping_rows_, flows_) +
-                                  later_nonlocal_table(later_loo_local_, later_loo_nonlocal_, later_loo_profiles_, flows_));
+                                  later_nonlocal_table(later_beds_, flows_));
       if (!leave_one_out_closure_.empty())
         replace_generated_block(options.readme_path, "scene-alone prediction",
                                 scene_alone_table(leave_one_out_dem_, leave_one_out_closure_, shipped_.steady, flows_));
@@ -571,9 +567,7 @@ class Demo {
   const pipeline::RheologyFitSettings settings_;
   std::vector<NamedValidation> leave_one_out_dem_, leave_one_out_closure_, local_rows_, nonlocal_rows_, nonlocal_loo_;
   std::vector<std::size_t> creeping_rows_;  // of shipped_.steady, the scenes with a creeping bed
-  // the later states with a creeping bed, each with its flow's fold: local, nonlocal
-  std::vector<NamedValidation> later_loo_local_, later_loo_nonlocal_;
-  std::vector<const io::Profiles*> later_loo_profiles_;
+  std::vector<pipeline::HeldOutBed> later_beds_;  // the later states with a creeping bed, with their flow's fold
   std::size_t steady_training_ = 0;  // of local_rows_, the fit's own scenes
   pipeline::ProfilesFit invariant_, continuum_;
   std::vector<NamedValidation> in_sample_, held_out_rows_, later_rows_;
