@@ -29,7 +29,8 @@
 //
 // With the linear_q6 form (fitting/nonlocal_amplitude.hpp) the parameters are ln A_d and ln A_o,
 // each bin's creep then coming from A interpolated in the q6 of the scene's map; the derivatives
-// are central differences in each.
+// are central differences in each, one-sided where one side has no steady state or leaves A's
+// range (a fit at the end of the range).
 //
 // Standard error: the residuals of one column follow one exponential tail, so neighbouring bins
 // are correlated; with ρ the lag-1 correlation of residuals of vertically adjacent creeping bins
