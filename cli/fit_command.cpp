@@ -221,6 +221,9 @@ void run_fit(const FitCommandOptions& options, const Invocation&) {
     if (beds.back().steady_state != io::SteadyState::reached)
       throw Error("fit: --nonlocal-profiles " + path + " is not a steady state; its creep cannot calibrate A",
                   ErrorKind::bad_input);
+    if (!beds.back().mean.count("q6"))
+      throw Error("fit: --nonlocal-profiles " + path + " has no q6 map, which the prediction of its bed needs",
+                  ErrorKind::bad_input);
   }
   for (const io::Profiles& bed : beds) settings.creep_profiles.push_back(&bed);
   settings.creep_sources = options.nonlocal_profiles;

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "../io/test_files.hpp"
+#include "granflow/io/profiles_file.hpp"
 #include "run_granflow.hpp"
 
 namespace {
@@ -91,6 +92,19 @@ TEST(Cli, BadNonlocalFormAndSetRangeAreNamed) {
   EXPECT_EQ(skipped.exit_code, 1);
   EXPECT_EQ(skipped.output, "granflow: fit: --nonlocal-profiles and --nonlocal-amplitude-form shape the nonlocal "
                             "amplitude's fit, which --no-nonlocal skips\n");
+  {
+    granflow::testing::ScratchFolder dir;
+    granflow::io::Profiles no_order = granflow::io::read_profiles(GRANFLOW_SOURCE_DATA "/profiles/paper_b28_n4500_l10_mupw0.15.h5");
+    for (const char* name : {"q6", "q6_local", "q6_noise_floor", "q6_local_noise_floor", "q6_excluded_fraction"})
+      no_order.mean.erase(name), no_order.std.erase(name);
+    const std::string path = dir.file("no_q6.h5");
+    granflow::io::write_profiles(path, no_order);
+    Result orderless = run("fit " GRANFLOW_SOURCE_DATA "/profiles/paper_b28_n4500_l10_mupw0.0001.h5 -o " + dir.file("x.json") +
+                           " --nonlocal-profiles " + path);
+    EXPECT_EQ(orderless.exit_code, 1);
+    EXPECT_EQ(orderless.output, "granflow: fit: --nonlocal-profiles " + path +
+                                    " has no q6 map, which the prediction of its bed needs\n");
+  }
   Result transient = run("fit " GRANFLOW_SOURCE_DATA "/profiles/paper_b28_n4500_l10_mupw0.0001.h5 -o x.json "
                          "--nonlocal-profiles " GRANFLOW_SOURCE_DATA "/profiles/transient/paper_b28_n4500_l10_mupw0.1.h5");
   EXPECT_EQ(transient.exit_code, 1);
