@@ -19,6 +19,7 @@ struct CoupledProblem {
   NonlocalModel model;
   double g_scale = 1.0;  // Δ is solved as Δ/g_scale
   Eigen::VectorXd u, excess, momentum;
+  Eigen::VectorXd Ad2;   // (A d)² per cell: the laws do not change during the solve
 
   int cells() const { return problem.size(); }
 
@@ -41,7 +42,6 @@ struct CoupledProblem {
     problem.residual(u.data(), momentum.data());
     const auto& s = problem.spec();
     const auto& grid = problem.grid();
-    const Eigen::VectorXd Ad2 = squared_cooperative_scale(s.cell_laws, model, s.d);
     // Σ_f T_f (g_c − g_f), the field solver's two-point fluxes and boundary conditions
     Eigen::VectorXd flux = Eigen::VectorXd::Zero(cells());
     for_each_field_face(grid, fluidity_boundaries(model), [&](int c, int neighbour, double T, double value) {
@@ -95,7 +95,7 @@ NonlocalResult solve_nonlocal_newton(MomentumBalance& problem, Eigen::VectorXd& 
   // The start: the local state (Δ = 0), whose momentum residual is already within the tolerance.
   NonlocalResult result;
   result.excess = Eigen::VectorXd::Zero(n);
-  CoupledProblem coupled{problem, model, g_start, u, result.excess, {}};
+  CoupledProblem coupled{problem, model, g_start, u, result.excess, {}, squared_cooperative_scale(s.cell_laws, model, s.d)};
 
   // KINSOL on the 2n interleaved unknowns, the band Jacobian by difference quotients.
   detail::Context context;
